@@ -1,11 +1,14 @@
 #!/usr/bin/env python3
-"""Writes decks/shearbox-quick*.deck (the quick direct shear test at 158, 248 and 317 kPa,
-thesis 3.2.3) from decks/shearbox-quick.deck's command sequence: same particles, same box; only
-the plate force (normal stress x 0.09 m2) differs. Run from the repository root."""
+"""Writes decks/shearbox-quick.deck (158 kPa), decks/shearbox-quick-248.deck and
+decks/shearbox-quick-317.deck: the quick direct shear test of thesis 3.2.3 at its three normal
+stresses. Same particles, same box, same stages; only the pressure BC's target differs. Run from
+the repository root; the decks are checked in, so the generation points are seeded (3)."""
 import random
 
+NORMAL_STRESSES = ((158, "shearbox-quick"), (248, "shearbox-quick-248"), (317, "shearbox-quick-317"))
+
 def points():
-    rng = random.Random(3)          # fixed: the decks are checked in
+    rng = random.Random(3)
     pts = []
     jit = lambda: rng.uniform(-0.004, 0.004)
     # Lower box (inside x 0.22-0.58, y 0.25-0.55, floor top z 0.1005): 2 layers of 5 x 4.
@@ -21,22 +24,124 @@ def points():
                 pts.append((x + jit(), y + jit(), z))
     return pts
 
+HEAD = """// {name}: the large direct shear box of thesis 3.2 at a quick scale, {kpa} kPa (bloks3d deck).
+// Box (libraries/shearbox.lib, thesis 3.2.1): lower box 0.36 x 0.30 x 0.16 m deep (master 0),
+// upper ring 0.30 x 0.30 x 0.08 m (master 1) on top of it, loading plate 0.29 x 0.29 x 0.02 m
+// (master 2, made after trimming). {n} library particles (libraries/shearbox-poly12.lib, sizes
+// 45-55 mm) are dropped in and compacted with friction 0 and gravity 50 m/s2 between temporary
+// side walls (thesis 6.1); then gravity goes back to 9.81, the walls go, particles with a corner
+// above z = 0.33 are deleted (EHBK), the ballast friction becomes tan 31 deg = 0.6009 (3.2.3) and
+// DT is cut to 0.1/0.15 of INIT's for the stiff loaded sample (CHNG TIMESTEP). The plate is made
+// 2 mm above the trimmed sample and pressed down by the bloks3d pressure BC (bctype 13,
+// docs/loading.md): down at 0.5 m/s until the sample pushes back with {kpa} kPa x 0.09 m2, then
+// that force is held (the laboratory's air bladder). The lower box is then sheared by 25 mm in
+// +x at 0.1 m/s while the ring is held. OUT/shear.csv: shear and normal stress (print-interval
+// means) against shear displacement. Written by decks/gen-shearbox-quick.py.
+// Run with: bloks3d run decks/{name}.deck
+// bloks3d-library: ../libraries/shearbox-poly12.lib
+// bloks3d-shear: 0:1:0.09:2
+16
+"""
+
+INIT = """INIT
+4
+// E nu gamma: 0 ballast (26 kN/m3), 1 lower box, 2 upper ring, 3 loading plate (steel, 77 kN/m3)
+9.79e7 0.25 26000.0
+2.0e11 0.3 77000.0
+2.0e11 0.3 77000.0
+2.0e11 0.3 77000.0
+// kn ks tanphi, lower triangle by rows: (0,0) (1,0) (1,1) (2,0) (2,1) (2,2) (3,0) (3,1) (3,2) (3,3)
+// compaction: ballast friction 0 (thesis 3.2.3); walls frictionless
+2.0e7 1.0e7 0.0
+2.0e7 1.0e7 0.0
+2.0e7 1.0e7 0.0
+2.0e7 1.0e7 0.0
+2.0e7 1.0e7 0.0
+2.0e7 1.0e7 0.0
+2.0e7 1.0e7 0.0
+2.0e7 1.0e7 0.0
+2.0e7 1.0e7 0.0
+2.0e7 1.0e7 0.0
+// gravity
+0.0 0.0 -9.81
+// ESIZMN ESIZMX BSIZMN BSIZAV
+0.03 0.055 0.035 0.05
+// gradation: uniform 45-55 mm
+2
+0.045 0.0
+0.055 1.0
+// CTDGRT GLDGRT FRAC POWER2 (no global damping: it would cap the fall speed at g/alpha)
+0.2 0.0 0.15 1
+// IXBOXES IYBOXES IZBOXES BSIZE
+16 16 28 0.05
+"""
+
+MASTERS = """GENM
+LIBRARY
+2
+// proto mtype mattype scale r1 r2 r3 / centroid / BCs
+// lower box: x, y, z locked (translation BCs of value 0)
+0 1 1 1.0 0 0 0
+0.4 0.4 0.15
+3 1 0 0 1 0 0 0 0 1 0 1 0 1 0 0 0 1 0 2 0 0 1 0 0
+// upper ring on the lower box (1 mm gap), held: x, y, z locked
+1 1 2 1.0 0 0 0
+0.4 0.4 0.2943
+3 1 0 0 1 0 0 0 0 1 0 1 0 1 0 0 0 1 0 2 0 0 1 0 0
+ABND
+4
+// temporary side walls (material 1, frictionless) over the box's inner faces, so the dropped
+// particles cannot bounce out: x = 0.22 and 0.58 (lower box ends), y = 0.25 and 0.55
+1 0.22 0.4 0.6 1 0 0 0
+1 0.58 0.4 0.6 -1 0 0 0
+1 0.4 0.25 0.6 0 1 0 0
+1 0.4 0.55 0.6 0 -1 0 0
+// no contacts among the steel parts: lower box (1), ring (2), plate (3)
+SKCT
+3
+1 2
+1 3
+2 3
+"""
+
+TAIL = """CHNG
+GRAVITY 0.0 0.0 -50.0
+RUNN
+20000 1000 20000 20000
+CHNG
+GRAVITY 0.0 0.0 -9.81
+EBND
+4
+0 1 2 3
+EHBK
+0.33
+CHNG
+CONTACTPROP 0 0 2.0e7 1.0e7 0.6009
+CHNG
+TIMESTEP 0.1
+GENM
+LIBRARY
+1
+// loading plate 2 mm above z = 0.33: x, y locked; z pressed down by the pressure BC
+// (13 ftype 1 = stress, DOF z, direction -z, {pa} Pa, approach 0.5 m/s, area 0.09 m2)
+2 1 3 1.0 0 0 0
+0.4 0.4 0.342
+3 1 0 0 1 0 0 0 0 1 0 1 0 1 0 0 0 13 1 2 0 0 -1 {pa} 0.5 0.09
+RUNN
+7000 500 7000 7000
+MBLK
+1
+// master 0 (lower box): y, z locked; x moved by 25 mm at 0.1 m/s
+1 0 3 1 0 1 0 1 0 0 0 1 0 2 0 0 1 0 0 1 0 0 1 0 0 0.025 0.1
+RUNN
+17000 500 17000 17000
+"""
+
 def main():
-    base = open("decks/shearbox-quick.deck").read()
-    head, rest = base.split("GENB\nLIBRARY\n", 1)
-    tail = rest.split("\nCHNG\nGRAVITY 0.0 0.0 -50.0", 1)[1]
     pts = points()
-    body = f"{len(pts)}\n0\n" + "\n".join(f"{x:.4f} {y:.4f} {z:.4f}" for x, y, z in pts)
-    text = head + "GENB\nLIBRARY\n" + body + "\nCHNG\nGRAVITY 0.0 0.0 -50.0" + tail
-    for kpa, name in ((158, "shearbox-quick"), (248, "shearbox-quick-248"), (317, "shearbox-quick-317")):
-        f = kpa * 1000 * 0.09
-        t = text
-        import re
-        t = re.sub(r"^// (shearbox-quick[-0-9]*): ", f"// {name}: ", t, count=1, flags=re.M)
-        t = re.sub(r"loaded with [0-9.]+ N", f"loaded with {f:.0f} N", t)
-        t = re.sub(r"force [0-9.]+ N downward", f"force {f:.0f} N downward", t)
-        t = re.sub(r"(1 2 3 1 0 0 1 0 0 0 0 1 0 1 0 1 0 0 0 2 0 2 0 0 -1 )[0-9.]+( 0)", rf"\g<1>{f:.1f}\2", t)
-        t = t.replace("decks/shearbox-quick.deck --library", f"decks/{name}.deck --library")
-        open(f"decks/{name}.deck", "w").write(t)
+    genb = "GENB\nLIBRARY\n%d\n0\n" % len(pts) + "".join("%.4f %.4f %.4f\n" % p for p in pts)
+    for kpa, name in NORMAL_STRESSES:
+        text = HEAD.format(name=name, kpa=kpa, n=len(pts)) + INIT + MASTERS + genb + TAIL.format(pa=kpa * 1000)
+        open("decks/%s.deck" % name, "w").write(text)
 
 main()

@@ -97,6 +97,7 @@ fn snapshot(cycle: u64) -> Snapshot {
             angular_velocity: Vec3::zeros(),
             displacement: Vec3::zeros(),
             pieces: vec![0],
+            mean_force: None,
         }],
         planes: vec![PlaneView {
             id: 0,

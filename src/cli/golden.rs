@@ -62,7 +62,13 @@ pub fn run(args: Args) -> anyhow::Result<i32> {
         let out =
             std::env::temp_dir().join(format!("bloks3d-golden-{}-{name}", std::process::id()));
         let _ = std::fs::remove_dir_all(&out);
-        let settings = RunSettings::new(deck, &out, &super::run::default_library(deck));
+        let text = std::fs::read_to_string(deck).unwrap_or_default();
+        let directives = super::run::deck_directives(deck, &text)?;
+        let library = directives
+            .library
+            .unwrap_or_else(|| super::run::default_library(deck));
+        let mut settings = RunSettings::new(deck, &out, &library);
+        settings.shear = directives.shear;
         let ctl = RunControl {
             dialect: Dialect::Auto,
             progress: Progress::Quiet,

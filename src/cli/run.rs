@@ -65,6 +65,48 @@ pub fn default_library(deck: &Path) -> PathBuf {
         .unwrap_or_else(|| cands[0].clone())
 }
 
+/// Run settings a deck may carry in comments, so that `bloks3d run DECK` needs no flags (a
+/// bloks3d extension; the original skips comments, so a legacy deck means the same):
+/// `// bloks3d-library: PATH` (relative to the deck's folder) and
+/// `// bloks3d-shear: LOWER:UPPER:AREA[:PLATE]`. The command-line flags override them.
+#[derive(Debug, Default, PartialEq)]
+pub struct DeckDirectives {
+    /// `bloks3d-library:` resolved against the deck's folder.
+    pub library: Option<PathBuf>,
+    /// `bloks3d-shear:`.
+    pub shear: Option<crate::io::shear::ShearBox>,
+}
+
+/// Reads the `// bloks3d-library:` and `// bloks3d-shear:` comments of a deck's text. A
+/// malformed value is an error naming the deck line.
+pub fn deck_directives(deck: &Path, text: &str) -> anyhow::Result<DeckDirectives> {
+    let dir = deck.parent().unwrap_or(Path::new("."));
+    let mut d = DeckDirectives::default();
+    for (i, l) in text.lines().enumerate() {
+        let Some(c) = l.trim_start().strip_prefix("//") else {
+            continue;
+        };
+        let c = c.trim();
+        if let Some(v) = c.strip_prefix("bloks3d-library:") {
+            let v = v.trim();
+            if v.is_empty() {
+                anyhow::bail!(
+                    "{}:{}: bloks3d-library: expected a library path, found nothing",
+                    deck.display(),
+                    i + 1
+                );
+            }
+            d.library = Some(dir.join(v));
+        } else if let Some(v) = c.strip_prefix("bloks3d-shear:") {
+            let b = v.trim().parse().map_err(|e: String| {
+                anyhow::anyhow!("{}:{}: bloks3d-shear: {e}", deck.display(), i + 1)
+            })?;
+            d.shear = Some(b);
+        }
+    }
+    Ok(d)
+}
+
 /// The default run folder of a deck: its path without the extension.
 pub fn default_out(deck: &Path) -> PathBuf {
     deck.with_extension("")
@@ -93,11 +135,22 @@ pub fn set_threads(n: usize) {
 /// Runs the subcommand; returns the exit status.
 pub fn run(args: Args) -> anyhow::Result<i32> {
     set_threads(args.threads);
+    // An unreadable deck is reported by the interpreter with its own message.
+    let text = std::fs::read_to_string(&args.deck).unwrap_or_default();
+    let directives = match deck_directives(&args.deck, &text) {
+        Ok(d) => d,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return Ok(1);
+        }
+    };
+    let shear = args.shear.or(directives.shear);
     let settings = RunSettings {
         out: args.out.clone().unwrap_or_else(|| default_out(&args.deck)),
         library: args
             .library
             .clone()
+            .or(directives.library)
             .unwrap_or_else(|| default_library(&args.deck)),
         deck_path: args.deck.clone(),
         deck_hash: String::new(),
@@ -107,7 +160,7 @@ pub fn run(args: Args) -> anyhow::Result<i32> {
         matlab: args.matlab,
         vtk: !args.no_vtk,
         threads: args.threads,
-        shear: args.shear,
+        shear,
     };
     let ctl = RunControl {
         dialect: args.dialect,
@@ -127,7 +180,7 @@ pub fn run(args: Args) -> anyhow::Result<i32> {
                 );
             }
             println!("state_hash: {}", f.state_hash);
-            if args.shear.is_some() {
+            if shear.is_some() {
                 shear_plot(&out)?;
             }
             Ok(0)

@@ -14,11 +14,12 @@ pub enum SpeedRule {
 }
 
 /// A master boundary condition `bctype ftype node dx dy dz value [speed] [duration]`, or a
-/// bloks3d extension record (bctype 10 servo, 11 pulse, 12 table; docs/loading.md) whose fields
+/// bloks3d extension record (bctype 10 servo, 11 pulse, 12 table, 13 pressure; docs/loading.md) whose fields
 /// after `value` are in [`MasterBc::ext`].
 #[derive(Clone, Debug, PartialEq)]
 pub struct MasterBc {
-    /// 0 = rotation, 1 = translation, 2 = force; 10 = servo, 11 = pulse train, 12 = table.
+    /// 0 = rotation, 1 = translation, 2 = force; 10 = servo, 11 = pulse train, 12 = table,
+    /// 13 = pressure.
     pub bctype: Spanned<i64>,
     /// 0 = constant rate, 1 = sine.
     pub ftype: Spanned<i64>,
@@ -51,6 +52,13 @@ pub enum ExtBc {
         /// Loaded area (m²) for a stress target (ftype 1), > 0.
         area: Option<Spanned<f64>>,
     },
+    /// bctype 13: `vmax [area]` (pressure with a servo approach; area only for ftype 1).
+    Pressure {
+        /// Approach speed (m/s), > 0.
+        vmax: Spanned<f64>,
+        /// Loaded area (m²) for a stress target (ftype 1), > 0.
+        area: Option<Spanned<f64>>,
+    },
     /// bctype 11: `frequency rest duration` (half-sine pulse train, thesis Fig. 6.3).
     Pulse {
         /// Pulse frequency f (Hz): a pulse lasts 1/(2f) s. > 0.
@@ -76,8 +84,8 @@ impl MasterBc {
         let node = r.int("node")?;
         let dir = r.vec3(["dx", "dy", "dz"])?;
         let ext_name = match (bctype.value, ftype.value) {
-            (10, 1) => Some("stress"),
-            (10, _) => Some("force"),
+            (10 | 13, 1) => Some("stress"),
+            (10 | 13, _) => Some("force"),
             (11, _) => Some("amplitude"),
             (12, _) => Some("scale"),
             _ => None,
@@ -87,6 +95,14 @@ impl MasterBc {
             let ext = match bctype.value {
                 10 => ExtBc::Servo {
                     gain: r.real("gain")?,
+                    vmax: r.real("vmax")?,
+                    area: if ftype.value == 1 {
+                        Some(r.real("area")?)
+                    } else {
+                        None
+                    },
+                },
+                13 => ExtBc::Pressure {
                     vmax: r.real("vmax")?,
                     area: if ftype.value == 1 {
                         Some(r.real("area")?)
@@ -150,7 +166,8 @@ impl MasterBc {
                  constant force, bctype 2 ftype 0), then duration if ftype is 1; extensions \
                  (docs/loading.md): '10 ftype node dx dy dz target gain vmax [area if ftype 1]', \
                  '11 ftype node dx dy dz amplitude frequency rest duration', \
-                 '12 ftype node dx dy dz scale FILE'",
+                 '12 ftype node dx dy dz scale FILE', \
+                 '13 ftype node dx dy dz target vmax [area if ftype 1]'",
             );
             out.push(Self::parse(r, rule)?);
             if k + 1 < n.value {
@@ -164,7 +181,7 @@ impl MasterBc {
     pub fn fmt_list(list: &[Self], w: &mut DeckWriter) {
         w.comment("nbc, then per BC: bctype ftype node dx dy dz value [speed] [duration]");
         if list.iter().any(|b| b.ext.is_some()) {
-            w.comment("extensions: 10: target gain vmax [area]; 11: amplitude frequency rest duration; 12: scale FILE");
+            w.comment("extensions: 10: target gain vmax [area]; 11: amplitude frequency rest duration; 12: scale FILE; 13: target vmax [area]");
         }
         if list.is_empty() {
             w.line("0");
@@ -197,6 +214,12 @@ impl MasterBc {
                         s.push_str(&fmt_real(x.value));
                     }
                 }
+                Some(ExtBc::Pressure { vmax, area }) => {
+                    for x in [Some(vmax), area.as_ref()].into_iter().flatten() {
+                        s.push(' ');
+                        s.push_str(&fmt_real(x.value));
+                    }
+                }
                 Some(ExtBc::Pulse {
                     frequency,
                     rest,
@@ -218,19 +241,19 @@ impl MasterBc {
 
     /// Checks codes and directions. `rigid`: the master is rigid (node must be −1, 0, 1 or 2).
     pub fn validate(&self, cx: &mut Validate<'_>, rigid: Option<bool>) {
-        if !(0..=2).contains(&self.bctype.value) && !(10..=12).contains(&self.bctype.value) {
+        if !(0..=2).contains(&self.bctype.value) && !(10..=13).contains(&self.bctype.value) {
             cx.error(
                 self.bctype.span,
                 "bctype",
                 format!(
-                    "must be 0 (rotation), 1 (translation) or 2 (force), or a bloks3d extension 10 (servo), 11 (pulse train) or 12 (table), found {}",
+                    "must be 0 (rotation), 1 (translation) or 2 (force), or a bloks3d extension 10 (servo), 11 (pulse train), 12 (table) or 13 (pressure), found {}",
                     self.bctype.value
                 ),
             );
         }
         if !(0..=1).contains(&self.ftype.value) {
             let codes = match self.bctype.value {
-                10 => "0 (target force) or 1 (target stress)",
+                10 | 13 => "0 (target force) or 1 (target stress)",
                 11 | 12 => "0 (force) or 1 (displacement)",
                 _ => "0 (constant rate) or 1 (sine)",
             };
@@ -281,6 +304,23 @@ impl MasterBc {
                 cx.positive(vmax, "vmax");
                 if let Some(a) = area {
                     cx.positive(a, "area");
+                }
+            }
+            Some(ExtBc::Pressure { vmax, area }) => {
+                cx.positive(&self.value, "target");
+                cx.positive(vmax, "vmax");
+                if let Some(a) = area {
+                    cx.positive(a, "area");
+                }
+                if rigid == Some(true) && !(0..=2).contains(&self.node.value) {
+                    cx.error(
+                        self.node.span,
+                        "node",
+                        format!(
+                            "a pressure BC (bctype 13) acts on one translation DOF: 0, 1 or 2 (x, y, z), found {}",
+                            self.node.value
+                        ),
+                    );
                 }
             }
             Some(ExtBc::Pulse {
@@ -419,6 +459,10 @@ impl MasterBc {
         match ext {
             ExtBc::Servo { gain, vmax, area } => {
                 values.extend([gain.value, vmax.value]);
+                values.extend(area.as_ref().map(|a| a.value));
+            }
+            ExtBc::Pressure { vmax, area } => {
+                values.push(vmax.value);
                 values.extend(area.as_ref().map(|a| a.value));
             }
             ExtBc::Pulse {

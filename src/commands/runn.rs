@@ -71,6 +71,7 @@ impl Command for Runn {
         if let Some(o) = &mut s.outputs {
             o.restart_rate(s.state.out_cycle);
         }
+        s.force_means.reset();
         let bar = (s.progress == Progress::Bar).then(|| {
             let b = indicatif::ProgressBar::new(n);
             b.set_style(
@@ -87,6 +88,8 @@ impl Command for Runn {
             let w = s.world("RUNN")?;
             w.step()?;
             let dt = w.dt();
+            let forces = w.master_contact_forces();
+            s.force_means.add(&forces);
             s.state.out_cycle += 1;
             s.state.out_time += dt;
             s.cycles_here += 1;
@@ -99,7 +102,8 @@ impl Command for Runn {
                 s.extra_on_plot()?;
             }
             if due(nprint, c1) {
-                let snap = s.snapshot();
+                let snap = s.print_snapshot();
+                s.force_means.reset();
                 if let Some(o) = &mut s.outputs {
                     let row = o.on_print(&snap)?;
                     if s.progress == Progress::Lines {
@@ -120,6 +124,7 @@ impl Command for Runn {
                 s.state.pos.command_done = false;
                 let name = format!("{}_{c1}", s.state.restart_base);
                 s.write_restart(&name)?;
+                s.force_means.reset();
             }
             if let Some(b) = &bar
                 && (c1 % 64 == 0 || c1 == n)

@@ -235,6 +235,43 @@ pub struct Session {
     pub stop_after_cycles: Option<u64>,
     /// Cycles run in this process.
     pub cycles_here: u64,
+    /// Running sums of each master's contact force for the print-interval means of
+    /// `masters.csv` (see [`ForceMeans`]).
+    pub force_means: ForceMeans,
+}
+
+/// Print-interval means of the masters' contact forces (`masters.csv` `fx_mean,fy_mean,fz_mean`,
+/// what a load cell reads; the shear curve uses them). The sums restart at each RUNN, after
+/// each print row and after each restart written, so an interrupted run resumed from a restart
+/// writes the same rows as one that was not interrupted, and a restart holds no sums.
+#[derive(Clone, Debug, Default)]
+pub struct ForceMeans {
+    sums: Vec<Vec3>,
+    cycles: u64,
+}
+
+impl ForceMeans {
+    /// Forgets the sums.
+    pub fn reset(&mut self) {
+        self.sums.clear();
+        self.cycles = 0;
+    }
+
+    /// Adds one cycle's forces (one per master).
+    pub fn add(&mut self, forces: &[Vec3]) {
+        if self.sums.len() != forces.len() {
+            self.sums.resize(forces.len(), Vec3::zeros());
+        }
+        for (s, f) in self.sums.iter_mut().zip(forces) {
+            *s += f;
+        }
+        self.cycles += 1;
+    }
+
+    /// The means, one per master, or `None` when no cycle was added.
+    pub fn means(&self) -> Option<Vec<Vec3>> {
+        (self.cycles > 0).then(|| self.sums.iter().map(|s| s / self.cycles as f64).collect())
+    }
 }
 
 /// How RUNN reports progress.
@@ -280,6 +317,7 @@ impl Session {
             progress,
             stop_after_cycles: None,
             cycles_here: 0,
+            force_means: ForceMeans::default(),
         }
     }
 
@@ -410,6 +448,17 @@ impl Session {
             return s;
         };
         snapshot_of(w, &self.state.origin, &mut s);
+        s
+    }
+
+    /// [`Session::snapshot`] with each master's mean contact force over the print interval.
+    pub fn print_snapshot(&self) -> Snapshot {
+        let mut s = self.snapshot();
+        if let Some(means) = self.force_means.means() {
+            for m in &mut s.masters {
+                m.mean_force = means.get(m.id).copied();
+            }
+        }
         s
     }
 
@@ -599,6 +648,7 @@ pub fn snapshot_of(w: &World, origin: &[Vec3], s: &mut Snapshot) {
                 angular_velocity: r.angular_velocity,
                 displacement: r.displacement,
                 pieces: m.slaves.clone(),
+                mean_force: None,
             })
         })
         .collect();

@@ -78,6 +78,21 @@ pub enum BcLaw {
         /// (time s, value) points, times strictly increasing.
         points: Vec<(f64, f64)>,
     },
+    /// Extension bctype 13: a pressure load with a servo approach (the air bladder of the
+    /// thesis's shear box, §3.2.1). While the reaction R = −F_c·s (s = ±1 the sign of the
+    /// direction on the DOF) is below the target F*, the DOF moves at vmax along s (displacement
+    /// control); from the first cycle R reaches F* it is free under the force s·F* − M·g_DOF,
+    /// so that in equilibrium the sample carries F* (the master's weight compensated). Under
+    /// force control the mean reaction over an interval T is F* − M·Δv/T exactly (Newton).
+    /// Kept last: the bincode tags of the older variants stay as they were.
+    Pressure {
+        /// Target reaction F* (N); a stress target is converted with its area when read.
+        target: f64,
+        /// Approach speed vmax (m/s).
+        max_speed: f64,
+        /// Whether the target has been reached (then the DOF is force-controlled for good).
+        holding: bool,
+    },
 }
 
 /// One master BC with its running state. Serialisable: a restart resumes it bit-exactly.
@@ -269,6 +284,54 @@ impl MasterBc {
         })
     }
 
+    /// Extension bctype 13: a pressure load on translation DOF `node` with a servo approach at
+    /// `max_speed` (see [`BcLaw::Pressure`]); ftype 0 target force, 1 stress (pass stress ×
+    /// area as the force).
+    pub fn pressure(
+        ftype: i64,
+        node: i64,
+        direction: Vec3,
+        target_force: f64,
+        max_speed: f64,
+    ) -> Result<MasterBc, EngineError> {
+        if !(0..=2).contains(&node) {
+            return Err(EngineError::Setup(format!(
+                "pressure BC (bctype 13) acts on a translation DOF: node must be 0, 1 or 2 (x, y, z), found {node}"
+            )));
+        }
+        check_finite("target", target_force)?;
+        check_finite("max speed", max_speed)?;
+        if target_force <= 0.0 {
+            return Err(EngineError::Setup(format!(
+                "pressure BC target must be positive, found {target_force}"
+            )));
+        }
+        if !direction.iter().all(|x| x.is_finite()) || direction[node as usize] == 0.0 {
+            return Err(EngineError::Setup(format!(
+                "pressure BC on DOF {node} has a zero direction component on that DOF ({direction:?})"
+            )));
+        }
+        if max_speed <= 0.0 {
+            return Err(EngineError::Setup(format!(
+                "pressure BC max speed must be positive, found {max_speed}"
+            )));
+        }
+        Ok(MasterBc {
+            bctype: 13,
+            ftype,
+            target: BcTarget::Translation,
+            law: BcLaw::Pressure {
+                target: target_force,
+                max_speed,
+                holding: false,
+            },
+            node,
+            direction,
+            nsteps: i64::MAX,
+            elapsed: 0,
+        })
+    }
+
     /// Extension bctype 11: half-sine pulse train; ftype 0 = force, 1 = displacement, for
     /// `duration` seconds (nsteps = trunc(duration/DT)).
     #[allow(clippy::too_many_arguments)]
@@ -363,12 +426,14 @@ impl MasterBc {
 
     /// How many numbers follow the direction in an extension record (docs/loading.md):
     /// bctype 10: `target gain vmax` (+ `area` for ftype 1); 11: `amplitude frequency rest
-    /// duration`; 12: `scale`, then a FILE word. `None` for a bctype that is not an extension.
+    /// duration`; 12: `scale`, then a FILE word; 13: `target vmax` (+ `area` for ftype 1). `None`
+    /// for a bctype that is not an extension.
     pub fn extension_fields(bctype: i64, ftype: i64) -> Option<usize> {
         match bctype {
             10 => Some(if ftype == 1 { 4 } else { 3 }),
             11 => Some(4),
             12 => Some(1),
+            13 => Some(if ftype == 1 { 3 } else { 2 }),
             _ => None,
         }
     }
@@ -388,7 +453,7 @@ impl MasterBc {
     ) -> Result<MasterBc, EngineError> {
         let want = Self::extension_fields(bctype, ftype).ok_or_else(|| {
             EngineError::Setup(format!(
-                "bctype {bctype} is not a bloks3d extension BC (10 servo, 11 pulse, 12 table)"
+                "bctype {bctype} is not a bloks3d extension BC (10 servo, 11 pulse, 12 table, 13 pressure)"
             ))
         })?;
         if values.len() != want {
@@ -417,6 +482,26 @@ impl MasterBc {
                     }
                 };
                 Self::servo(ftype, node, direction, force, values[1], values[2])
+            }
+            13 => {
+                let force = match ftype {
+                    0 => values[0],
+                    1 => {
+                        if values[2] <= 0.0 || values[2].is_nan() {
+                            return Err(EngineError::Setup(format!(
+                                "pressure stress target needs a positive area, found {}",
+                                values[2]
+                            )));
+                        }
+                        values[0] * values[2]
+                    }
+                    _ => {
+                        return Err(EngineError::Setup(format!(
+                            "pressure (bctype 13) ftype must be 0 (force) or 1 (stress), found {ftype}"
+                        )));
+                    }
+                };
+                Self::pressure(ftype, node, direction, force, values[1])
             }
             11 => Self::pulse(
                 ftype, node, direction, values[0], values[1], values[2], values[3], dt,
@@ -481,7 +566,7 @@ impl MasterBc {
             BcLaw::Table { scale, points } => {
                 scale * (interpolate(points, (k + 1.0) * dt) - interpolate(points, k * dt))
             }
-            BcLaw::Servo { .. } => 0.0,
+            BcLaw::Servo { .. } | BcLaw::Pressure { .. } => 0.0,
         }
     }
 
@@ -500,7 +585,7 @@ impl MasterBc {
                 rest,
             } => amplitude * pulse_shape(*frequency, *rest, t),
             BcLaw::Table { scale, points } => scale * interpolate(points, t),
-            BcLaw::Servo { .. } => 0.0,
+            BcLaw::Servo { .. } | BcLaw::Pressure { .. } => 0.0,
         }
     }
 }

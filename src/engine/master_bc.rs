@@ -330,6 +330,21 @@ impl World {
         (f, t)
     }
 
+    /// Σ contact force on each master's slaves from the last cycle (zero for a deleted master),
+    /// the quantity a servo or pressure BC measures; outputs average it over print intervals.
+    pub fn master_contact_forces(&self) -> Vec<Vec3> {
+        self.masters
+            .iter()
+            .map(|m| {
+                if m.alive {
+                    self.slave_contacts(m).0
+                } else {
+                    Vec3::zeros()
+                }
+            })
+            .collect()
+    }
+
     /// Sets each master's control (imposed velocities) and BC force for this cycle from its
     /// BCs (facts §4.4), advancing the BC clocks. Called at the start of step 3, before the
     /// masters move; masters without BCs keep the control they have.
@@ -345,6 +360,7 @@ impl World {
                 continue;
             }
             let (fc, _) = self.slave_contacts(&self.masters[mi]);
+            let weight = self.params.init.gravity * self.masters[mi].mass;
             let stiffness = self.master_bcs[mi].stiffness;
             let bcs = &mut self.master_bcs[mi].bcs;
             let whole = bcs.iter().any(|b| b.is_whole_body_motion());
@@ -366,6 +382,29 @@ impl World {
                         fbc += on_dof(bc.direction) * bc.force_value(dt);
                     }
                     advance_clock(bc);
+                    continue;
+                }
+                if let BcLaw::Pressure {
+                    target,
+                    max_speed,
+                    ref mut holding,
+                } = bc.law
+                {
+                    // The constructor guarantees a DOF (node 0..2) with a nonzero component.
+                    let d = node as usize;
+                    let s = bc.direction[d].signum();
+                    if !*holding && -fc[d] * s >= target {
+                        *holding = true;
+                    }
+                    bc.elapsed += 1;
+                    if *holding {
+                        if !whole {
+                            fbc[d] += s * target - weight[d];
+                        }
+                    } else {
+                        controlled[d] = true;
+                        dx[d] += s * max_speed * dt;
+                    }
                     continue;
                 }
                 if node >= 0 {

@@ -21,11 +21,13 @@ pub const HISTORY_HEADER: [&str; 7] = [
     "max_overlap",
     "unbalanced_force_ratio",
 ];
-/// Header of `masters.csv` (long format): position, velocity, angular velocity, and the
-/// resultant contact force and moment (about the centroid) on the master's pieces.
-pub const MASTERS_HEADER: [&str; 18] = [
+/// Header of `masters.csv` (long format): position, velocity, angular velocity, the
+/// resultant contact force and moment (about the centroid) on the master's pieces at the print
+/// cycle, and the contact force's mean over the print interval (`fx_mean..`: every cycle since
+/// the previous row, RUNN start or restart written; see `commands::session::ForceMeans`).
+pub const MASTERS_HEADER: [&str; 21] = [
     "cycle", "time", "master", "x", "y", "z", "vx", "vy", "vz", "wx", "wy", "wz", "fx", "fy", "fz",
-    "mx", "my", "mz",
+    "mx", "my", "mz", "fx_mean", "fy_mean", "fz_mean",
 ];
 /// Header of `blocks.csv` (tracked blocks: centroid position and velocity).
 pub const BLOCKS_HEADER: [&str; 9] = ["cycle", "time", "block", "x", "y", "z", "vx", "vy", "vz"];
@@ -257,7 +259,8 @@ pub fn master_rows(s: &Snapshot) -> Vec<Vec<Value>> {
         .map(|m| {
             let (f, mo) = s.master_resultant(m);
             let mut r: Vec<Value> = vec![s.cycle.into(), s.time.into(), m.id.into()];
-            for v in [m.centroid, m.velocity, m.angular_velocity, f, mo] {
+            let mean = m.mean_force.unwrap_or(f);
+            for v in [m.centroid, m.velocity, m.angular_velocity, f, mo, mean] {
                 r.extend([Value::Real(v.x), Value::Real(v.y), Value::Real(v.z)]);
             }
             r

@@ -3,7 +3,9 @@
 //! Columns `cycle,time,shear_displacement,shear_stress,normal_stress`: the shear displacement is
 //! the moving (lower) box's x displacement since the first row; the shear stress is the x
 //! resultant of the contacts on the held (upper) ring over the area; the normal stress is the z
-//! resultant of the contacts on the loading plate over the area (0 without a plate).
+//! resultant of the contacts on the loading plate over the area (0 without a plate). Both
+//! resultants are the print-interval means of `masters.csv` (`fx_mean`, `fz_mean`: what the
+//! laboratory's load cells read), or the values at the print cycle in an older file without them.
 
 use super::csv_out::{CsvHistory, Value};
 use std::collections::BTreeMap;
@@ -76,14 +78,11 @@ pub fn write_shear_csv(out: &Path, b: &ShearBox) -> std::io::Result<Vec<ShearRow
             .position(|h| *h == n)
             .ok_or_else(|| bad(format!("masters.csv has no column {n}")))
     };
-    let (ci, ti, mi, xi, fxi, fzi) = (
-        col("cycle")?,
-        col("time")?,
-        col("master")?,
-        col("x")?,
-        col("fx")?,
-        col("fz")?,
-    );
+    let (ci, ti, mi, xi) = (col("cycle")?, col("time")?, col("master")?, col("x")?);
+    let (fxi, fzi) = match (col("fx_mean"), col("fz_mean")) {
+        (Ok(a), Ok(b)) => (a, b),
+        _ => (col("fx")?, col("fz")?),
+    };
     // cycle -> (time, x of moving, fx of held, fz of plate)
     type Row = (f64, Option<f64>, Option<f64>, Option<f64>);
     let mut rows: BTreeMap<u64, Row> = BTreeMap::new();

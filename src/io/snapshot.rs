@@ -194,6 +194,10 @@ pub struct MasterView {
     pub displacement: Vec3,
     /// Block indices of its pieces (slaves), which also appear in `Snapshot::blocks`.
     pub pieces: Vec<usize>,
+    /// Mean contact force on the pieces over the cycles since the last print row (or RUNN
+    /// start, or restart written); `None` outside a print event.
+    #[serde(default)]
+    pub mean_force: Option<Vec3>,
 }
 
 /// A boundary plane (ABND).
@@ -505,6 +509,7 @@ pub(crate) mod fixture {
                 angular_velocity: Vec3::zeros(),
                 displacement: Vec3::zeros(),
                 pieces: vec![0],
+                mean_force: None,
             }],
             planes: vec![PlaneView {
                 id: 0,
