@@ -934,8 +934,23 @@ fn shearbox_stages_and_restart_bases() {
         .collect();
     assert_eq!(
         bases,
-        ["rsts7a", "rsts7b", "rsts7d", "rsts7dd", "rsts7dd4", "t"]
+        [
+            "rsts7a", "rsts7b", "rsts7d", "rsts7dd", "rsts7dd4", "rsts8a", "rsts8b", "rsts8c", "t"
+        ]
     );
+    // The bloks3d stages that finish the test (issue 4): copies, box, fill, trim and load, shear.
+    assert_eq!(
+        c.summaries[5].commands,
+        ["RRST", "CBLK", "CBLK", "CBLK", "CBLK", "CBLK", "GENM"]
+    );
+    assert_eq!(c.summaries[5].blocks_generated, 5 * 288);
+    assert_eq!(
+        c.summaries[7].commands,
+        [
+            "RRST", "SKCT", "CHNG", "EBND", "EHBK", "CHNG", "CHNG", "CHNG", "GENM", "RUNN"
+        ]
+    );
+    assert_eq!(c.summaries[8].commands, ["RRST", "SKCT", "MBLK", "RUNN"]);
     assert_eq!(c.summaries[0].blocks_generated, 72);
     assert_eq!(c.summaries[2].blocks_after, Some(288));
     assert_eq!(c.summaries[0].commands, ["INIT", "ABND", "GENB", "RUNN"]);
@@ -1026,7 +1041,7 @@ fn rrst_of_a_restart_the_previous_stage_does_not_write() {
     assert!(w.iter().any(|h| h.starts_with("t.deck:20:1: warning: RRST: file: the previous stage does not write 'run_700': it writes run_500, run_1000")), "{w:#?}");
 }
 
-// ----- extension master BCs (bctype 10 servo, 11 pulse, 12 table; docs/loading.md) ----------
+// ----- extension master BCs (bctype 10 servo, 11 pulse, 12 table, 13 pressure; docs/loading.md) ----------
 
 /// A deck with one library master, then `MBLK` giving master 0 the BC lines `bcs`.
 fn ext_bc_deck(bcs: &[&str]) -> String {
@@ -1051,13 +1066,17 @@ fn extension_bcs_valid_with_typed_fields() {
         "11 0 2 0 0 -1 500 1 0.5 2",
         "12 1 0 1 0 0 0.001 hist.csv",
         "1 0 0 1 0 0 0 0",
+        "13 1 2 0 0 -1 158000 0.5 0.09",
     ]);
     let c = ok(&deck);
     let m = first::<mblk::Mblk>(&c);
     let mblk::MblkEntry::Master { bcs, .. } = &m.entries[0] else {
         panic!("{:?}", m.entries[0])
     };
-    assert_eq!(bcs.len(), 5);
+    assert_eq!(bcs.len(), 6);
+    assert!(
+        matches!(&bcs[5].ext, Some(ExtBc::Pressure { vmax, area: Some(a) }) if vmax.value == 0.5 && a.value == 0.09)
+    );
     assert_eq!(bcs[0].value.value, 158000.0);
     assert!(
         matches!(&bcs[0].ext, Some(ExtBc::Servo { gain, vmax, area: Some(a) }) if gain.value == 0.0 && vmax.value == 0.05 && a.value == 0.09)
@@ -1087,7 +1106,7 @@ fn extension_bcs_valid_with_typed_fields() {
 #[test]
 fn extension_bcs_malformed() {
     // (record, index of the offending token, field named).
-    let cases: [(&str, usize, &str); 9] = [
+    let cases: [(&str, usize, &str); 13] = [
         ("10 1 2 0 0 -1 158000 0 0.05 zero", 9, "area"),
         ("10 1 2 0 0 -1 158000 0 0.05 -0.09", 9, "area"),
         ("10 0 2 0 0 -1 1000 0 0", 8, "vmax"),
@@ -1095,7 +1114,11 @@ fn extension_bcs_malformed() {
         ("11 0 2 0 0 -1 500 0 0.5 2", 7, "frequency"),
         ("11 0 2 0 0 -1 500 1 -0.5 2", 8, "rest"),
         ("11 1 2 0 0 -1 500 1 0.5 0", 9, "duration"),
-        ("13 0 2 0 0 -1 500 1", 0, "bctype"),
+        ("14 0 2 0 0 -1 500 1", 0, "bctype"),
+        ("13 1 2 0 0 -1 158000 0.5 0", 8, "area"),
+        ("13 0 2 0 0 -1 1000 0", 7, "vmax"),
+        ("13 0 -1 0 0 -1 1000 0.5", 2, "node"),
+        ("13 0 2 0 0 -1 -5 0.5", 6, "target"),
         ("12 1 2 0 0 0 1 hist.csv", 3, "direction"),
     ];
     for (bc, tok, field) in cases {

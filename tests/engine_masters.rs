@@ -725,7 +725,8 @@ fn shearbox_library_matches_thesis_geometry() {
 /// under 315 N normal), but the loose sample collapses while it shears (the plate follows it
 /// down 2.9 mm in 5 mm of shear) and the servo's 100-cycle mean error is 15–26% (500-cycle
 /// 18%) for α = 0.05–0.5, far from the 2% of issue 4; the block-layer test above holds 2% under
-/// a steady dilation ramp. Tunables for experiments: SB_SCALE, SB_PER, SB_LAYERS, SB_COMP,
+/// a steady dilation ramp. The quick shear decks therefore load the plate with the pressure BC
+/// (bctype 13: servo approach, then force control), which holds 2% (tests/shearbox_quick.rs). Tunables for experiments: SB_SCALE, SB_PER, SB_LAYERS, SB_COMP,
 /// SB_STRESS, SB_ALPHA, SB_TRACE. Run with
 /// `cargo test --test engine_masters -- --ignored shear_box --nocapture` (about 15 s).
 #[test]

@@ -471,6 +471,50 @@ fn servo_bc_from_a_deck_holds_the_target_force() {
     assert!(d.z < -0.0005 && d.x == 0.0 && d.y == 0.0, "{d:?}");
 }
 
+/// Extension bctype 13 from a deck (docs/loading.md "bctype 13"): a master cube 0.5 mm above a
+/// fixed plane, x and y locked, with `13 0 2 0 0 -1 1000 0.05` (target reaction 1000 N,
+/// approach 0.05 m/s). It comes down at the approach speed, and from the cycle the plane pushes
+/// back with 1000 N it is free in z under 1000 N − M·g. Static equilibrium of the cube then
+/// gives a contact reaction of exactly 1000 N whatever its weight (Newton's second law with
+/// zero acceleration), so the mean reaction over the last 500 cycles is 1000 N to 0.1%.
+#[test]
+fn pressure_bc_from_a_deck_approaches_then_holds_the_target_force() {
+    let master_cube = cubes(0.05, &[(0.5, 0.5, 0.1505)]).replacen(" -1 6 0", " 0 6 0", 1);
+    let target = 1000.0;
+    let r = run(&[
+        c(INIT),
+        c("ABND\n1\n0 0.5 0.5 0.1 0 0 1 0\n"),
+        master_cube,
+        format!(
+            "GENM\nFILE\n1\n1 8 1 0\n0 0 1 2 3 4 5 6 7\n3\n1 0 0 1 0 0 0 0\n1 0 1 0 1 0 0 0\n13 0 2 0 0 -1 {target} 0.05\n"
+        ),
+        c("RUNN\n4000 1000 4000 1000000\n"),
+    ]);
+    let mut s = r.s;
+    let w = s.world.as_mut().unwrap();
+    // Holding: z is no longer displacement-controlled (x and y still are, by their locks).
+    let ctl = w.masters[0].control.translation;
+    assert!(
+        ctl[0].is_some() && ctl[1].is_some() && ctl[2].is_none(),
+        "{ctl:?}"
+    );
+    let n = 500;
+    let mut sum = 0.0;
+    for _ in 0..n {
+        w.step().unwrap();
+        sum += w.master_contact_force(0).unwrap().0.z;
+    }
+    let mean = sum / n as f64;
+    let d = w.master_displacement(0).unwrap();
+    eprintln!("pressure BC: mean reaction {mean} N, displacement {d:?}");
+    assert!(
+        (mean - target).abs() / target < 1e-3,
+        "mean reaction {mean}"
+    );
+    // It pressed into the plane (it started 0.5 mm above it) and did not move sideways.
+    assert!(d.z < -0.0005 && d.x == 0.0 && d.y == 0.0, "{d:?}");
+}
+
 /// Extension bctype 12 read from a deck (docs/loading.md "bctype 12"): the FILE is found in the
 /// deck's folder (here a subfolder), read when GENM is applied and kept in the BC. A whole-body
 /// displacement history h = 0 → 2 mm over 0.01 s (scale 1, linear between the points) moves the

@@ -69,6 +69,7 @@ pub fn run(args: Args) -> anyhow::Result<i32> {
             .unwrap_or_else(|| super::run::default_library(deck));
         let mut settings = RunSettings::new(deck, &out, &library);
         settings.shear = directives.shear;
+        settings.track = directives.track;
         let ctl = RunControl {
             dialect: Dialect::Auto,
             progress: Progress::Quiet,

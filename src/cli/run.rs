@@ -68,17 +68,20 @@ pub fn default_library(deck: &Path) -> PathBuf {
 /// Run settings a deck may carry in comments, so that `bloks3d run DECK` needs no flags (a
 /// bloks3d extension; the original skips comments, so a legacy deck means the same):
 /// `// bloks3d-library: PATH` (relative to the deck's folder) and
-/// `// bloks3d-shear: LOWER:UPPER:AREA[:PLATE]`. The command-line flags override them.
+/// `// bloks3d-shear: LOWER:UPPER:AREA[:PLATE]` and `// bloks3d-track: 0,5,7`. The
+/// command-line flags override them.
 #[derive(Debug, Default, PartialEq)]
 pub struct DeckDirectives {
     /// `bloks3d-library:` resolved against the deck's folder.
     pub library: Option<PathBuf>,
     /// `bloks3d-shear:`.
     pub shear: Option<crate::io::shear::ShearBox>,
+    /// `bloks3d-track:` block ids (OUT/blocks.csv).
+    pub track: Vec<usize>,
 }
 
-/// Reads the `// bloks3d-library:` and `// bloks3d-shear:` comments of a deck's text. A
-/// malformed value is an error naming the deck line.
+/// Reads the `// bloks3d-library:`, `// bloks3d-shear:` and `// bloks3d-track:` comments of a
+/// deck's text. A malformed value is an error naming the deck line.
 pub fn deck_directives(deck: &Path, text: &str) -> anyhow::Result<DeckDirectives> {
     let dir = deck.parent().unwrap_or(Path::new("."));
     let mut d = DeckDirectives::default();
@@ -102,6 +105,17 @@ pub fn deck_directives(deck: &Path, text: &str) -> anyhow::Result<DeckDirectives
                 anyhow::anyhow!("{}:{}: bloks3d-shear: {e}", deck.display(), i + 1)
             })?;
             d.shear = Some(b);
+        } else if let Some(v) = c.strip_prefix("bloks3d-track:") {
+            for t in v.split(',').map(str::trim).filter(|t| !t.is_empty()) {
+                let id = t.parse().map_err(|_| {
+                    anyhow::anyhow!(
+                        "{}:{}: bloks3d-track: expected block ids like 0,5,7, found '{t}'",
+                        deck.display(),
+                        i + 1
+                    )
+                })?;
+                d.track.push(id);
+            }
         }
     }
     Ok(d)
@@ -155,7 +169,11 @@ pub fn run(args: Args) -> anyhow::Result<i32> {
         deck_path: args.deck.clone(),
         deck_hash: String::new(),
         seed: args.seed,
-        track: args.track.clone(),
+        track: if args.track.is_empty() {
+            directives.track.clone()
+        } else {
+            args.track.clone()
+        },
         legacy: args.legacy,
         matlab: args.matlab,
         vtk: !args.no_vtk,
@@ -222,4 +240,41 @@ pub fn shear_plot(out: &Path) -> anyhow::Result<()> {
             ("normal stress".to_string(), normal),
         ],
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn deck_directives_are_read_from_comments() {
+        let text = "// a deck\n// bloks3d-library: ../libraries/x.lib\n//bloks3d-shear: 0:1:0.09:2\n  // bloks3d-track: 3, 5,7\n1\nRUNN\n";
+        let d = deck_directives(Path::new("decks/a.deck"), text).unwrap();
+        assert_eq!(d.library, Some(PathBuf::from("decks/../libraries/x.lib")));
+        let b = d.shear.unwrap();
+        assert_eq!((b.moving, b.held, b.area, b.plate), (0, 1, 0.09, Some(2)));
+        assert_eq!(d.track, [3, 5, 7]);
+        // A deck without directives: nothing.
+        let none = deck_directives(Path::new("a.deck"), "1\nRUNN\n").unwrap();
+        assert_eq!(none, DeckDirectives::default());
+    }
+
+    #[test]
+    fn malformed_deck_directives_name_the_line() {
+        let e = deck_directives(Path::new("a.deck"), "1\n// bloks3d-shear: 0:1\n")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.starts_with("a.deck:2: bloks3d-shear:") && e.contains("LOWER:UPPER:AREA"),
+            "{e}"
+        );
+        let e = deck_directives(Path::new("a.deck"), "// bloks3d-track: 1,x\n")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("a.deck:1") && e.contains("'x'"), "{e}");
+        let e = deck_directives(Path::new("a.deck"), "// bloks3d-library:\n")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("a.deck:1") && e.contains("library path"), "{e}");
+    }
 }

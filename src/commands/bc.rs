@@ -312,7 +312,7 @@ impl MasterBc {
                 if let Some(a) = area {
                     cx.positive(a, "area");
                 }
-                if rigid == Some(true) && !(0..=2).contains(&self.node.value) {
+                if !(0..=2).contains(&self.node.value) {
                     cx.error(
                         self.node.span,
                         "node",
