@@ -308,3 +308,90 @@ fn shearbox_quick_peaks_increase_with_normal_stress() {
         (my - slope * mx) / 1e3
     );
 }
+
+/// A deck with a master cube 0.5 mm above a fixed plane, pressed down by the pressure BC
+/// (bctype 13), whose contact force swings while it lands: NPRINT 300, NRESTART 200, so the
+/// restart at cycle 400 falls inside a print interval.
+fn pressed_cube_deck() -> String {
+    let mut cube = String::from("GENB\nFILE\n1\n2 0 8 0 6 0\n0.5 0.5 0.1505\n");
+    for (sx, sy, sz) in [
+        (-1, -1, -1),
+        (1, -1, -1),
+        (1, 1, -1),
+        (-1, 1, -1),
+        (-1, -1, 1),
+        (1, -1, 1),
+        (1, 1, 1),
+        (-1, 1, 1),
+    ] {
+        cube += &format!(
+            "{} {} {}\n",
+            sx as f64 * 0.05,
+            sy as f64 * 0.05,
+            sz as f64 * 0.05
+        );
+    }
+    cube += "4 0 3 2 1\n4 4 5 6 7\n4 0 1 5 4\n4 3 7 6 2\n4 0 4 7 3\n4 1 2 6 5\n";
+    cube += "3 1 3 4\n3 0 2 5\n3 1 3 6\n3 0 2 7\n3 0 5 7\n3 1 4 6\n3 2 5 7\n3 3 4 6\n";
+    format!(
+        "5\nINIT\n1\n9.79e7 0.25 26000.0\n2.0e7 1.0e7 0.6\n0.0 0.0 -9.81\n0.03 0.045 0.03 0.0375\n2\n0.03 0.0\n0.045 1.0\n0.2 0.0 0.15 1\n20 20 20 0.05\n\
+         ABND\n1\n0 0.5 0.5 0.1 0 0 1 0\n{cube}\
+         GENM\nFILE\n1\n1 8 1 0\n0 0 1 2 3 4 5 6 7\n3\n1 0 0 1 0 0 0 0\n1 0 1 0 1 0 0 0\n13 0 2 0 0 -1 1000 0.05\n\
+         RUNN\n1200 300 100000 200\n"
+    )
+}
+
+/// Issue 4 point 3 with issue 5's exactness: the print-interval means of masters.csv
+/// (`fx_mean..`) restart at every restart written, so resuming from the restart at cycle 400
+/// (inside the 301–600 print interval) writes the same rows as the uninterrupted run, and the
+/// means differ from the values at the print cycle (they are real means).
+#[test]
+fn resume_inside_a_print_interval_writes_the_same_force_means() {
+    let tmp = tempfile::tempdir().unwrap();
+    let deck = tmp.path().join("pressed.deck");
+    std::fs::write(&deck, pressed_cube_deck()).unwrap();
+    let lib = root().join("libraries/cube.lib");
+    let straight = tmp.path().join("straight");
+    let (code, out, err) = run_cmd(&[
+        "run",
+        deck.to_str().unwrap(),
+        "--out",
+        straight.to_str().unwrap(),
+        "--library",
+        lib.to_str().unwrap(),
+        "--quiet",
+        "--no-vtk",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let want = hash_of(&out);
+    let text = std::fs::read_to_string(straight.join("masters.csv")).unwrap();
+    // A resumed copy: the run folder as it was, continued from pressed_400.
+    let resumed = tmp.path().join("resumed");
+    std::fs::create_dir_all(&resumed).unwrap();
+    for e in std::fs::read_dir(&straight).unwrap() {
+        let p = e.unwrap().path();
+        std::fs::copy(&p, resumed.join(p.file_name().unwrap())).unwrap();
+    }
+    let (code, out, err) = run_cmd(&[
+        "resume",
+        resumed.join("pressed_400").to_str().unwrap(),
+        "--out",
+        resumed.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(hash_of(&out), want);
+    let again = std::fs::read_to_string(resumed.join("masters.csv")).unwrap();
+    assert_eq!(again, text);
+    // fz_mean differs from fz at some print row while the cube lands.
+    let rows: Vec<Vec<f64>> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), 4);
+    assert!(
+        rows.iter()
+            .any(|r| (r[14] - r[20]).abs() > 1e-6 * r[14].abs().max(1.0))
+    );
+}
