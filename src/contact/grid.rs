@@ -102,6 +102,11 @@ impl CellGrid {
 
     /// Appends to `out` every pair (a, b), a < b, of built blocks whose spheres of radius
     /// `radii[i] + skin/2` overlap and that `keep(a, b)` accepts, sorted by (a, b).
+    ///
+    /// Blocks larger than a cell (radius > BSIZE: shear-box walls, loading plates, ties) are not
+    /// searched through the cells: each is tested against every built block directly, so the
+    /// cell reach of the others grows only with the largest *small* radius. The pairs and their
+    /// order are the same as a search with the overall largest radius would give.
     pub fn pairs(
         &self,
         centres: &[Vec3],
@@ -110,21 +115,24 @@ impl CellGrid {
         keep: impl Fn(usize, usize) -> bool,
         out: &mut Vec<(u32, u32)>,
     ) {
-        let rmax = self
-            .cell_of
-            .iter()
-            .enumerate()
-            .filter(|(_, c)| **c != u32::MAX)
-            .map(|(i, _)| radii[i])
+        let built = |i: usize| self.cell_of[i] != u32::MAX;
+        let large = |i: usize| radii[i] > self.bsize;
+        let rmax_small = (0..centres.len())
+            .filter(|&i| built(i) && !large(i))
+            .map(|i| radii[i])
             .fold(0.0, f64::max);
+        let first = out.len();
+        let close = |a: usize, b: usize| {
+            let lim = radii[a] + radii[b] + skin;
+            (centres[a] - centres[b]).norm_squared() <= lim * lim
+        };
         for a in 0..centres.len() {
-            if self.cell_of[a] == u32::MAX {
+            if !built(a) || large(a) {
                 continue;
             }
-            let reach = radii[a] + rmax + skin;
+            let reach = radii[a] + rmax_small + skin;
             let r = (reach / self.bsize).floor() as isize + 1;
             let ca = self.cell_coords(&centres[a]);
-            let first = out.len();
             let lo = |k: usize| (ca[k] as isize - r).max(0) as usize;
             let hi = |k: usize| ((ca[k] as isize + r) as usize).min(self.dims[k] - 1);
             for z in lo(2)..=hi(2) {
@@ -134,19 +142,27 @@ impl CellGrid {
                         let (s, e) = (self.start[ci] as usize, self.start[ci + 1] as usize);
                         for &b in &self.items[s..e] {
                             let b = b as usize;
-                            if b <= a {
-                                continue;
-                            }
-                            let lim = radii[a] + radii[b] + skin;
-                            if (centres[a] - centres[b]).norm_squared() <= lim * lim && keep(a, b) {
+                            if b > a && !large(b) && close(a, b) && keep(a, b) {
                                 out.push((a as u32, b as u32));
                             }
                         }
                     }
                 }
             }
-            out[first..].sort_unstable();
         }
+        for l in (0..centres.len()).filter(|&i| built(i) && large(i)) {
+            for b in (0..centres.len()).filter(|&b| built(b) && b != l) {
+                // A pair of two large blocks is taken once, from the smaller index.
+                if large(b) && b < l {
+                    continue;
+                }
+                let (x, y) = if l < b { (l, b) } else { (b, l) };
+                if close(x, y) && keep(x, y) {
+                    out.push((x as u32, y as u32));
+                }
+            }
+        }
+        out[first..].sort_unstable();
     }
 }
 
@@ -168,7 +184,16 @@ mod tests {
         let centres: Vec<Vec3> = (0..n)
             .map(|_| Vec3::new(rnd() * 1.2 - 0.1, rnd(), rnd() * 0.5))
             .collect();
-        let radii: Vec<f64> = (0..n).map(|_| 0.01 + 0.04 * rnd()).collect();
+        // Mostly small spheres, every 37th larger than a cell (searched directly).
+        let radii: Vec<f64> = (0..n)
+            .map(|i| {
+                if i % 37 == 5 {
+                    0.15 + 0.3 * rnd()
+                } else {
+                    0.01 + 0.04 * rnd()
+                }
+            })
+            .collect();
         let mut g = CellGrid::new([7, 5, 3], 0.13);
         g.build(&centres, |i| i % 17 != 3);
         let mut got = Vec::new();
