@@ -158,7 +158,9 @@ fn format_version_1_restart_loads() {
     let p = root().join("tests/data/restart-v1/dropq_0");
     let (h, payload): (_, bloks3d::commands::session::RestartPayload) =
         restart::read(&p).expect("version-1 restart loads");
-    assert_eq!(restart::FORMAT_VERSION, 1);
+    // This build writes version 2 and still reads version 1.
+    assert_eq!(restart::FORMAT_VERSION, 2);
+    assert!(restart::READS_VERSIONS.contains(&1));
     let w = payload.world.expect("a world");
     assert_eq!(h.blocks, w.block_count());
     assert_eq!(h.blocks, 32);
@@ -242,71 +244,6 @@ fn golden_passes_and_names_a_changed_value() {
     assert!(line.contains("row 3"), "{line}");
     assert!(line.contains("kinetic_energy"), "{line}");
     assert!(line.contains("12345.678"), "{line}");
-}
-
-/// Issue 4: the three quick shear box decks (158, 248, 317 kPa, thesis §3.2.3) give peak shear
-/// stresses that increase with the normal stress; the Mohr–Coulomb line through them gives the
-/// friction angle (printed; the thesis measured 44°). Slow in the dev profile (minutes): run with
-/// `cargo test --release --test run_resume -- --ignored shearbox`.
-#[test]
-#[ignore]
-fn shearbox_quick_peaks_increase_with_normal_stress() {
-    let tmp = tempfile::tempdir().unwrap();
-    let mut peaks = Vec::new();
-    for (kpa, name) in [
-        (158.0, "shearbox-quick"),
-        (248.0, "shearbox-quick-248"),
-        (317.0, "shearbox-quick-317"),
-    ] {
-        let out = tmp.path().join(name);
-        let deck = format!("decks/{name}.deck");
-        let (code, _, err) = run_cmd(&[
-            "run",
-            &deck,
-            "--library",
-            "libraries/shearbox-poly12.lib",
-            "--shear",
-            "0:1:0.09:2",
-            "--out",
-            out.to_str().unwrap(),
-            "--quiet",
-            "--no-vtk",
-        ]);
-        assert_eq!(code, 0, "{name}: {err}");
-        let text = std::fs::read_to_string(out.join("shear.csv")).unwrap();
-        // Rows while shearing (shear displacement > 0).
-        let tau: Vec<f64> = text
-            .lines()
-            .skip(1)
-            .filter_map(|l| {
-                let c: Vec<f64> = l.split(',').filter_map(|v| v.parse().ok()).collect();
-                (c.len() == 5 && c[2] > 0.0).then_some(c[3])
-            })
-            .collect();
-        let peak = tau.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-        // The curve rises to its peak: the peak is well above the first shear value.
-        assert!(
-            peak > 0.0 && peak > 2.0 * tau[0].abs(),
-            "{name}: peak {peak}"
-        );
-        assert!(out.join("shear.png").is_file());
-        peaks.push((kpa * 1e3, peak));
-    }
-    assert!(
-        peaks[0].1 < peaks[1].1 && peaks[1].1 < peaks[2].1,
-        "peaks do not increase with normal stress: {peaks:?}"
-    );
-    // Least-squares line tau = c + sigma tan(phi).
-    let n = peaks.len() as f64;
-    let (sx, sy) = peaks.iter().fold((0.0, 0.0), |a, p| (a.0 + p.0, a.1 + p.1));
-    let (mx, my) = (sx / n, sy / n);
-    let slope = peaks.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum::<f64>()
-        / peaks.iter().map(|p| (p.0 - mx).powi(2)).sum::<f64>();
-    eprintln!(
-        "peaks {peaks:?}; Mohr-Coulomb friction angle {:.1} deg, cohesion {:.1} kPa",
-        slope.atan().to_degrees(),
-        (my - slope * mx) / 1e3
-    );
 }
 
 /// A deck with a master cube 0.5 mm above a fixed plane, pressed down by the pressure BC

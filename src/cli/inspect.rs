@@ -16,7 +16,8 @@ pub fn run(args: Args) -> anyhow::Result<i32> {
     match restart::read_header_verified(&args.restart) {
         Ok(h) => {
             println!("file: {}", args.restart.display());
-            println!("format_version: {}", restart::FORMAT_VERSION);
+            let v = restart::file_version(&args.restart).unwrap_or(restart::FORMAT_VERSION);
+            println!("format_version: {v}");
             println!("bloks3d_version: {}", h.bloks3d_version);
             println!("deck: {}", h.deck_path);
             println!("deck_hash: {}", h.deck_hash);

@@ -23,8 +23,15 @@ use std::path::{Path, PathBuf};
 
 /// The magic bytes every bloks3d restart starts with.
 pub const MAGIC: &[u8; 8] = b"BLOKS3DR";
-/// The restart format version this build writes and reads.
-pub const FORMAT_VERSION: u32 = 1;
+/// The restart format version this build writes.
+///
+/// Version 2 (issue 4) added the pressure BC (`engine::bc::BcLaw::Pressure`, appended after the
+/// older variants), so every version-1 payload decodes unchanged as version 2: this build reads
+/// both ([`READS_VERSIONS`]). A build that reads only version 1 refuses a version-2 file with a
+/// clear message instead of a decode error on a BC it does not know.
+pub const FORMAT_VERSION: u32 = 2;
+/// The restart format versions this build reads.
+pub const READS_VERSIONS: [u32; 2] = [1, 2];
 
 /// Where in a deck a restart was written.
 #[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -89,14 +96,14 @@ pub enum RestartError {
     },
     /// The restart was written in a format version this build does not read.
     #[error(
-        "{path}: restart format version {found} is not supported by this build (it reads version {supported}); it was written by bloks3d {writer}"
+        "{path}: restart format version {found} is not supported by this build (it reads versions 1 to {supported}); it was written by bloks3d {writer}"
     )]
     WrongVersion {
         /// The file.
         path: PathBuf,
         /// Version in the file.
         found: u32,
-        /// Version this build reads.
+        /// Newest version this build reads.
         supported: u32,
         /// bloks3d version that wrote it, if the header could be read.
         writer: String,
@@ -307,7 +314,7 @@ fn decode_header<'a>(
     let hbytes = checked(&mut r, hlen, "header")?;
     let header: Result<(RestartHeader, usize), _> =
         bincode::serde::decode_from_slice(hbytes, config());
-    if version != FORMAT_VERSION {
+    if !READS_VERSIONS.contains(&version) {
         return Err(RestartError::WrongVersion {
             path: path.to_path_buf(),
             found: version,
@@ -388,6 +395,22 @@ pub fn read_header_verified(path: &Path) -> Result<RestartHeader, RestartError> 
         });
     }
     Ok(header)
+}
+
+/// The format version a restart file was written with (after checking it is one this build
+/// reads and that both checksums hold).
+pub fn file_version(path: &Path) -> Result<u32, RestartError> {
+    read_header_verified(path)?;
+    let bytes = read_bytes(path)?;
+    let v: [u8; 4] = bytes[MAGIC.len()..MAGIC.len() + 4]
+        .try_into()
+        .map_err(|_| RestartError::Truncated {
+            path: path.to_path_buf(),
+            what: "format version",
+            needed: 4,
+            available: 0,
+        })?;
+    Ok(u32::from_le_bytes(v))
 }
 
 /// Refuses a restart whose deck identity differs from `deck_hash`.
