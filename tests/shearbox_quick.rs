@@ -212,3 +212,22 @@ fn quick_peaks_increase_with_normal_stress_and_give_a_friction_angle() {
     );
     assert!(e.r2 > 0.9, "R2 {}", e.r2);
 }
+
+/// Golden outputs of the quick deck (`bloks3d golden decks/shearbox-quick.deck`): the 158 kPa
+/// run's history.csv, masters.csv and shear.csv are bit-identical to `golden/shearbox-quick/`
+/// (re-bless with `bloks3d golden --bless decks/shearbox-quick.deck` after a deliberate change).
+#[test]
+fn quick_deck_matches_its_golden_outputs() {
+    use bloks3d::io::golden::{Mode, compare_dirs};
+    let r = &runs().runs[0];
+    let v = compare_dirs(&root().join("golden/shearbox-quick"), &r.out, &Mode::Exact).unwrap();
+    assert_eq!(
+        v.len(),
+        3,
+        "{:?}",
+        v.iter().map(|x| &x.0).collect::<Vec<_>>()
+    );
+    for (f, verdict) in &v {
+        assert!(verdict.agrees(), "{f}: {verdict}");
+    }
+}
