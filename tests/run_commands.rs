@@ -432,23 +432,29 @@ fn cnfg_2d_blocks_stay_in_the_x_z_plane() {
     }
 }
 
+/// A GENM FILE master (a 0.1 m cube) 0.5 mm above a fixed plane, x and y locked, z driven by
+/// the BC record `bc`, run for `cycles`.
+fn run_pressed_cube(bc: &str, cycles: u64) -> Ran {
+    let master_cube = cubes(0.05, &[(0.5, 0.5, 0.1505)]).replacen(" -1 6 0", " 0 6 0", 1);
+    run(&[
+        c(INIT),
+        c("ABND\n1\n0 0.5 0.5 0.1 0 0 1 0\n"),
+        master_cube,
+        format!(
+            "GENM\nFILE\n1\n1 8 1 0\n0 0 1 2 3 4 5 6 7\n3\n1 0 0 1 0 0 0 0\n1 0 1 0 1 0 0 0\n{bc}\n"
+        ),
+        format!("RUNN\n{cycles} 1000 {cycles} 1000000\n"),
+    ])
+}
+
 /// Extension bctype 10 read from a deck (docs/loading.md "bctype 10 — servo"): a GENM FILE
 /// master (a 0.1 m cube) pushed down onto a fixed plane by `10 0 2 0 0 -1 1000 0 0.05` (target
 /// reaction 1000 N, automatic gain, vmax 0.05 m/s; x and y locked) settles on the target: the
 /// reaction R = −F_c·û of its contacts stays within 2% of 1000 N over the cycles after settling.
 #[test]
 fn servo_bc_from_a_deck_holds_the_target_force() {
-    let master_cube = cubes(0.05, &[(0.5, 0.5, 0.1505)]).replacen(" -1 6 0", " 0 6 0", 1);
     let target = 1000.0;
-    let r = run(&[
-        c(INIT),
-        c("ABND\n1\n0 0.5 0.5 0.1 0 0 1 0\n"),
-        master_cube,
-        format!(
-            "GENM\nFILE\n1\n1 8 1 0\n0 0 1 2 3 4 5 6 7\n3\n1 0 0 1 0 0 0 0\n1 0 1 0 1 0 0 0\n10 0 2 0 0 -1 {target} 0 0.05\n"
-        ),
-        c("RUNN\n3000 1000 3000 1000000\n"),
-    ]);
+    let r = run_pressed_cube(&format!("10 0 2 0 0 -1 {target} 0 0.05"), 3000);
     let mut s = r.s;
     let w = s.world.as_mut().unwrap();
     assert_eq!(w.master_count(), 1);
@@ -479,17 +485,8 @@ fn servo_bc_from_a_deck_holds_the_target_force() {
 /// zero acceleration), so the mean reaction over the last 500 cycles is 1000 N to 0.1%.
 #[test]
 fn pressure_bc_from_a_deck_approaches_then_holds_the_target_force() {
-    let master_cube = cubes(0.05, &[(0.5, 0.5, 0.1505)]).replacen(" -1 6 0", " 0 6 0", 1);
     let target = 1000.0;
-    let r = run(&[
-        c(INIT),
-        c("ABND\n1\n0 0.5 0.5 0.1 0 0 1 0\n"),
-        master_cube,
-        format!(
-            "GENM\nFILE\n1\n1 8 1 0\n0 0 1 2 3 4 5 6 7\n3\n1 0 0 1 0 0 0 0\n1 0 1 0 1 0 0 0\n13 0 2 0 0 -1 {target} 0.05\n"
-        ),
-        c("RUNN\n4000 1000 4000 1000000\n"),
-    ]);
+    let r = run_pressed_cube(&format!("13 0 2 0 0 -1 {target} 0.05"), 4000);
     let mut s = r.s;
     let w = s.world.as_mut().unwrap();
     // Holding: z is no longer displacement-controlled (x and y still are, by their locks).

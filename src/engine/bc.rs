@@ -464,43 +464,11 @@ impl MasterBc {
         }
         match bctype {
             10 => {
-                let force = match ftype {
-                    0 => values[0],
-                    1 => {
-                        if values[3] <= 0.0 || values[3].is_nan() {
-                            return Err(EngineError::Setup(format!(
-                                "servo stress target needs a positive area, found {}",
-                                values[3]
-                            )));
-                        }
-                        values[0] * values[3]
-                    }
-                    _ => {
-                        return Err(EngineError::Setup(format!(
-                            "servo (bctype 10) ftype must be 0 (force) or 1 (stress), found {ftype}"
-                        )));
-                    }
-                };
+                let force = target_force("servo (bctype 10)", ftype, values[0], values.get(3))?;
                 Self::servo(ftype, node, direction, force, values[1], values[2])
             }
             13 => {
-                let force = match ftype {
-                    0 => values[0],
-                    1 => {
-                        if values[2] <= 0.0 || values[2].is_nan() {
-                            return Err(EngineError::Setup(format!(
-                                "pressure stress target needs a positive area, found {}",
-                                values[2]
-                            )));
-                        }
-                        values[0] * values[2]
-                    }
-                    _ => {
-                        return Err(EngineError::Setup(format!(
-                            "pressure (bctype 13) ftype must be 0 (force) or 1 (stress), found {ftype}"
-                        )));
-                    }
-                };
+                let force = target_force("pressure (bctype 13)", ftype, values[0], values.get(2))?;
                 Self::pressure(ftype, node, direction, force, values[1])
             }
             11 => Self::pulse(
@@ -587,6 +555,27 @@ impl MasterBc {
             BcLaw::Table { scale, points } => scale * interpolate(points, t),
             BcLaw::Servo { .. } | BcLaw::Pressure { .. } => 0.0,
         }
+    }
+}
+
+/// The target force of a servo or pressure record: `value` N for ftype 0, `value` Pa × `area`
+/// m² for ftype 1 (a stress target).
+fn target_force(
+    what: &str,
+    ftype: i64,
+    value: f64,
+    area: Option<&f64>,
+) -> Result<f64, EngineError> {
+    match (ftype, area) {
+        (0, _) => Ok(value),
+        (1, Some(&a)) if a > 0.0 => Ok(value * a),
+        (1, a) => Err(EngineError::Setup(format!(
+            "{what} stress target needs a positive area, found {}",
+            a.map_or_else(|| "none".to_string(), |a| a.to_string())
+        ))),
+        _ => Err(EngineError::Setup(format!(
+            "{what} ftype must be 0 (force) or 1 (stress), found {ftype}"
+        ))),
     }
 }
 
