@@ -239,6 +239,34 @@ fn zvel_zeroes_velocities() {
     }
 }
 
+/// Elimination (facts §4.2 step 7): a cube with nothing under it falls below the elimination
+/// limit (half a cell inside the domain: z < 0.025 here, reached after 0.075 m of fall,
+/// √(2·0.075/9.81) ≈ 0.12 s) and is eliminated; RUNN's run.log line says how many blocks went,
+/// which one first, when and where. The cube at z = 0.9 is still inside after 0.2 s.
+#[test]
+fn runn_logs_blocks_eliminated_outside_the_domain() {
+    let r = run(&[
+        c(INIT),
+        cubes(0.025, &[(0.5, 0.5, 0.1), (0.3, 0.5, 0.9)]),
+        c("RUNN\n10000 10000 10000 1000000\n"),
+    ]);
+    let w = r.s.world.as_ref().unwrap();
+    assert_eq!(w.eliminations.len(), 1);
+    assert_eq!(w.eliminations[0].block, 0);
+    assert!(w.eliminations[0].position.z < 0.025);
+    let log = std::fs::read_to_string(r.dir.path().join("out/run.log")).unwrap();
+    let line = log
+        .lines()
+        .find(|l| l.contains("RUNN: 10000 cycles"))
+        .unwrap_or_else(|| panic!("{log}"));
+    assert!(
+        line.contains(
+            "1 blocks eliminated outside the domain limits (the first, block 0, at cycle"
+        ),
+        "{line}"
+    );
+}
+
 /// GENB LIBRARY (facts §2): sizes from the INIT gradation (a cube of size s has volume s³),
 /// the same seed gives the same blocks, another seed others.
 #[test]
