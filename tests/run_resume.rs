@@ -9,6 +9,8 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
+mod common;
+
 const BIN: &str = env!("CARGO_BIN_EXE_bloks3d");
 const DECK: &str = "decks/drop-quick.deck";
 
@@ -250,26 +252,8 @@ fn golden_passes_and_names_a_changed_value() {
 /// (bctype 13), whose contact force swings while it lands: NPRINT 300, NRESTART 200, so the
 /// restart at cycle 400 falls inside a print interval.
 fn pressed_cube_deck() -> String {
-    let mut cube = String::from("GENB\nFILE\n1\n2 0 8 0 6 0\n0.5 0.5 0.1505\n");
-    for (sx, sy, sz) in [
-        (-1, -1, -1),
-        (1, -1, -1),
-        (1, 1, -1),
-        (-1, 1, -1),
-        (-1, -1, 1),
-        (1, -1, 1),
-        (1, 1, 1),
-        (-1, 1, 1),
-    ] {
-        cube += &format!(
-            "{} {} {}\n",
-            sx as f64 * 0.05,
-            sy as f64 * 0.05,
-            sz as f64 * 0.05
-        );
-    }
-    cube += "4 0 3 2 1\n4 4 5 6 7\n4 0 1 5 4\n4 3 7 6 2\n4 0 4 7 3\n4 1 2 6 5\n";
-    cube += "3 1 3 4\n3 0 2 5\n3 1 3 6\n3 0 2 7\n3 0 5 7\n3 1 4 6\n3 2 5 7\n3 3 4 6\n";
+    // The cube joins master 0 (nind 0 instead of −1).
+    let cube = common::cubes(0.05, &[(0.5, 0.5, 0.1505)]).replacen(" -1 6 0", " 0 6 0", 1);
     format!(
         "5\nINIT\n1\n9.79e7 0.25 26000.0\n2.0e7 1.0e7 0.6\n0.0 0.0 -9.81\n0.03 0.045 0.03 0.0375\n2\n0.03 0.0\n0.045 1.0\n0.2 0.0 0.15 1\n20 20 20 0.05\n\
          ABND\n1\n0 0.5 0.5 0.1 0 0 1 0\n{cube}\
