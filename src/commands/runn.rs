@@ -89,8 +89,9 @@ impl Command for Runn {
             let w = s.world("RUNN")?;
             w.step()?;
             let dt = w.dt();
-            let forces = w.master_contact_forces();
-            s.force_means.add(&forces);
+            if let Some(w) = &s.world {
+                s.force_means.add(w);
+            }
             s.state.out_cycle += 1;
             s.state.out_time += dt;
             s.cycles_here += 1;

@@ -257,13 +257,19 @@ impl ForceMeans {
         self.cycles = 0;
     }
 
-    /// Adds one cycle's forces (one per master).
-    pub fn add(&mut self, forces: &[Vec3]) {
-        if self.sums.len() != forces.len() {
-            self.sums.resize(forces.len(), Vec3::zeros());
+    /// Adds one cycle's contact force of each live master (`World::master_contact_force`, the
+    /// quantity a servo or pressure BC measures).
+    pub fn add(&mut self, w: &World) {
+        let n = w.master_count();
+        if self.sums.len() != n {
+            self.sums.resize(n, Vec3::zeros());
         }
-        for (s, f) in self.sums.iter_mut().zip(forces) {
-            *s += f;
+        for (i, s) in self.sums.iter_mut().enumerate() {
+            if w.masters[i].alive
+                && let Some((f, _)) = w.master_contact_force(i)
+            {
+                *s += f;
+            }
         }
         self.cycles += 1;
     }

@@ -330,21 +330,6 @@ impl World {
         (f, t)
     }
 
-    /// Σ contact force on each master's slaves from the last cycle (zero for a deleted master),
-    /// the quantity a servo or pressure BC measures; outputs average it over print intervals.
-    pub fn master_contact_forces(&self) -> Vec<Vec3> {
-        self.masters
-            .iter()
-            .map(|m| {
-                if m.alive {
-                    self.slave_contacts(m).0
-                } else {
-                    Vec3::zeros()
-                }
-            })
-            .collect()
-    }
-
     /// Sets each master's control (imposed velocities) and BC force for this cycle from its
     /// BCs (facts §4.4), advancing the BC clocks. Called at the start of step 3, before the
     /// masters move; masters without BCs keep the control they have.
