@@ -3,7 +3,8 @@
 
 use bloks3d::engine::bc::{interpolate, parse_history_csv, pulse_shape};
 use bloks3d::engine::{
-    BlockSpec, InitParams, MasterBc, MasterSlaves, MasterSpec, PlaneBc, World, slave_spec,
+    BlockSpec, ContactSpec, InitParams, MasterBc, MasterSlaves, MasterSpec, MaterialSpec, PlaneBc,
+    World, slave_spec,
 };
 use bloks3d::geom::hull::convex_hull;
 use bloks3d::geom::{Polyhedron, Vec3};
@@ -38,8 +39,8 @@ fn world(g: Vec3, kn: f64, size: f64, ctdgrt: f64, gldgrt: f64) -> World {
     };
     World::new(
         init,
-        &[(1e9, 0.25, 2600.0 * g.norm())],
-        &[(kn, kn / 2.0, 0.5)],
+        &[MaterialSpec::new(1e9, 0.25, 2600.0 * g.norm())],
+        &[ContactSpec::new(kn, kn / 2.0, 0.5)],
     )
     .expect("world")
 }
@@ -100,12 +101,15 @@ fn master_mass_centroid_and_inertia() {
     assert!((ms.mass - (m1 + m2)).abs() < 1e-9);
     let xc = (m1 * 5.0 + m2 * 6.0) / (m1 + m2);
     assert!((ms.position - Vec3::new(xc, 5.0, 5.0)).norm() < 1e-12);
-    let inertia = w.master_inertia(m).expect("inertia");
+    // Inertia about the centroid in global axes: R·diag(I)·Rᵀ.
+    let r = ms.orientation.to_rotation_matrix();
+    let inertia =
+        r.matrix() * bloks3d::geom::Mat3::from_diagonal(&ms.moments) * r.matrix().transpose();
     // I_zz = Σ m a²/6 + m d²; I_xx = Σ m a²/6.
     let izz = m1 * 0.04 / 6.0 + m2 * 0.16 / 6.0 + m1 * (xc - 5.0).powi(2) + m2 * (6.0 - xc).powi(2);
     assert!((inertia[(2, 2)] - izz).abs() < 1e-9 * izz);
     assert!((inertia[(0, 0)] - (m1 * 0.04 / 6.0 + m2 * 0.16 / 6.0)).abs() < 1e-9);
-    assert!(w.blocks.iter().all(|b| b.master == Some(m)));
+    assert!(w.blocks().iter().all(|b| b.master == Some(m)));
 }
 
 /// facts §4.4: a whole-body translation BC (ftype 0) moves every slave by speed·DT per step for
@@ -122,24 +126,24 @@ fn whole_body_translation_runs_exactly_nsteps() {
         MasterBc::legacy(1, 0, -1, Vec3::new(1.0, 0.0, 0.0), value, speed, None, dt).expect("bc");
     assert_eq!(bc.nsteps, n);
     let m = dumbbell(&mut w, vec![bc]);
-    let x0: Vec<Vec3> = w.blocks.iter().map(|b| b.position).collect();
+    let x0: Vec<Vec3> = w.blocks().iter().map(|b| b.position).collect();
     w.begin_run();
     for step in 1..=n + 10 {
         w.step().expect("step");
         let k = step.min(n) as f64;
-        for (b, p0) in w.blocks.iter().zip(&x0) {
+        for (b, p0) in w.blocks().iter().zip(&x0) {
             let d = b.position - p0;
             assert!(
                 (d.x - k * speed * dt).abs() < 1e-12 && d.y == 0.0 && d.z == 0.0,
                 "step {step}: {d:?}"
             );
         }
-        let v = w.master_velocity(m).expect("v");
+        let v = w.master_report(m).expect("v").velocity;
         if step <= n {
             assert!((v.x - speed).abs() < 1e-9, "step {step}: v {v:?}");
         } else {
             assert_eq!(v, Vec3::zeros(), "step {step}");
-            assert!(w.blocks.iter().all(|b| b.velocity == Vec3::zeros()));
+            assert!(w.blocks().iter().all(|b| b.velocity == Vec3::zeros()));
         }
     }
     let disp = w.master_displacement(m).expect("d");
@@ -155,11 +159,11 @@ fn locked_dof_holds_and_free_dof_falls() {
     let mut w = world(g, 1e7, 0.1, 0.0, 0.0);
     let dt = w.dt();
     let m = dumbbell(&mut w, vec![lock(0, dt), lock(1, dt)]);
-    let c0 = w.master_centroid(m).expect("c");
+    let c0 = w.master_report(m).expect("c").centroid;
     w.begin_run();
     let n = 500;
     w.run(n, |_| true).expect("run");
-    let c = w.master_centroid(m).expect("c");
+    let c = w.master_report(m).expect("c").centroid;
     assert_eq!(c.x, c0.x);
     assert_eq!(c.y, c0.y);
     let t = n as f64 * dt;
@@ -170,17 +174,17 @@ fn locked_dof_holds_and_free_dof_falls() {
         "drop {drop} want {want}"
     );
     // Translation only: slaves keep their orientation, both move alike.
-    for b in &w.blocks {
+    for b in w.blocks() {
         assert_eq!(b.angular_velocity, Vec3::zeros());
-        assert!((b.velocity.z - w.master_velocity(m).unwrap().z).abs() < 1e-15);
+        assert!((b.velocity.z - w.master_report(m).unwrap().velocity.z).abs() < 1e-15);
     }
     // nbc = 0: every DOF free, the master falls along g.
     let mut w2 = world(g, 1e7, 0.1, 0.0, 0.0);
     let m2 = dumbbell(&mut w2, vec![]);
-    let c0 = w2.master_centroid(m2).unwrap();
+    let c0 = w2.master_report(m2).unwrap().centroid;
     w2.begin_run();
     w2.run(n, |_| true).expect("run");
-    let d = w2.master_centroid(m2).unwrap() - c0;
+    let d = w2.master_report(m2).unwrap().centroid - c0;
     let want = g * (0.5 * t * t);
     assert!((d - want).norm() < 1e-9 * want.norm(), "{d:?} vs {want:?}");
 }
@@ -206,13 +210,13 @@ fn dof_bc_locks_after_nsteps() {
     )
     .expect("bc");
     let m = dumbbell(&mut w, vec![bc]);
-    let z0 = w.master_centroid(m).unwrap().z;
+    let z0 = w.master_report(m).unwrap().centroid.z;
     w.begin_run();
     w.run(100, |_| true).expect("run");
     // Direction is not normalised: the DOF moves by speed·DT·dz = 2·speed·DT per step.
-    let dz = w.master_centroid(m).unwrap().z - z0;
+    let dz = w.master_report(m).unwrap().centroid.z - z0;
     assert!((dz - n as f64 * 2.0 * speed * dt).abs() < 1e-12, "dz {dz}");
-    assert_eq!(w.master_velocity(m).unwrap().z, 0.0);
+    assert_eq!(w.master_report(m).unwrap().velocity.z, 0.0);
 }
 
 /// facts §4.4 / §2: a sine BC (ftype 1) moves by value·(sin 2πf(k+1)DT − sin 2πf·k·DT) per step,
@@ -227,13 +231,13 @@ fn sine_bc_displacement_follows_the_sine() {
         MasterBc::legacy(1, 1, -1, Vec3::new(0.0, 1.0, 0.0), a, f, Some(duration), dt).expect("bc");
     assert_eq!(bc.nsteps, 600);
     let m = dumbbell(&mut w, vec![bc]);
-    let y0 = w.master_centroid(m).unwrap().y;
+    let y0 = w.master_report(m).unwrap().centroid.y;
     w.begin_run();
     let mut worst: f64 = 0.0;
     for k in 1..=700u64 {
         w.step().expect("step");
         let want = a * (2.0 * std::f64::consts::PI * f * k.min(600) as f64 * dt).sin();
-        worst = worst.max((w.master_centroid(m).unwrap().y - y0 - want).abs());
+        worst = worst.max((w.master_report(m).unwrap().centroid.y - y0 - want).abs());
     }
     assert!(worst < 1e-12, "worst {worst}");
 }
@@ -251,7 +255,7 @@ fn constant_force_accelerates_as_f_over_m() {
     w.begin_run();
     let n = 300;
     w.run(n, |_| true).expect("run");
-    let v = w.master_velocity(m).unwrap();
+    let v = w.master_report(m).unwrap().velocity;
     let want = (n as f64 - 0.5) * f / mass * dt;
     assert!(((v.x - want) / want).abs() < 1e-12, "{} vs {want}", v.x);
     assert_eq!(v.z, 0.0);
@@ -277,7 +281,7 @@ fn pulse_train_matches_its_definition() {
     )
     .expect("pulse");
     let m = dumbbell(&mut w, vec![bc]);
-    let z0 = w.master_centroid(m).unwrap().z;
+    let z0 = w.master_report(m).unwrap().centroid.z;
     w.begin_run();
     let mut worst: f64 = 0.0;
     let mut saw_rest = false;
@@ -285,7 +289,7 @@ fn pulse_train_matches_its_definition() {
         w.step().expect("step");
         let s = pulse_shape(f, rest, k as f64 * dt);
         saw_rest |= s == 0.0 && k > 100;
-        worst = worst.max((w.master_centroid(m).unwrap().z - z0 - a * s).abs());
+        worst = worst.max((w.master_report(m).unwrap().centroid.z - z0 - a * s).abs());
     }
     assert!(saw_rest);
     assert!(worst < 1e-12, "worst {worst}");
@@ -304,7 +308,7 @@ fn pulse_train_matches_its_definition() {
         let vk = v + amp * pulse_shape(f, rest, k as f64 * dt) * dt / mass;
         v = if k == 0 { 0.5 * vk } else { vk };
     }
-    let got = w.master_velocity(m).unwrap().x;
+    let got = w.master_report(m).unwrap().velocity.x;
     assert!((got - v).abs() < 1e-12 * v.abs().max(1e-3), "{got} vs {v}");
 }
 
@@ -320,14 +324,14 @@ fn tabulated_history_matches_linear_interpolation() {
     let scale = 2.0;
     let bc = MasterBc::table(1, 0, Vec3::x(), scale, pts.clone(), dt).expect("table");
     let m = dumbbell(&mut w, vec![bc, lock(1, dt), lock(2, dt)]);
-    let x0 = w.master_centroid(m).unwrap().x;
+    let x0 = w.master_report(m).unwrap().centroid.x;
     w.begin_run();
     let mut worst: f64 = 0.0;
     for k in 1..=800u64 {
         w.step().expect("step");
         let t = (k.min(600) as f64) * dt;
         let want = scale * (interpolate(&pts, t) - interpolate(&pts, 0.0));
-        worst = worst.max((w.master_centroid(m).unwrap().x - x0 - want).abs());
+        worst = worst.max((w.master_report(m).unwrap().centroid.x - x0 - want).abs());
     }
     assert!(worst < 1e-12, "worst {worst}");
     // The file form reads the same points.
@@ -351,21 +355,21 @@ fn rotation_bc_turns_slaves_about_the_master_centroid() {
     let value = speed * dt * (n as f64 + 0.5);
     let bc = MasterBc::legacy(0, 0, -1, Vec3::z(), value, speed, None, dt).expect("bc");
     let m = dumbbell(&mut w, vec![bc]);
-    let c = w.master_centroid(m).unwrap();
-    let rel0: Vec<Vec3> = w.blocks.iter().map(|b| b.position - c).collect();
-    let q0: Vec<_> = w.blocks.iter().map(|b| b.orientation).collect();
+    let c = w.master_report(m).unwrap().centroid;
+    let rel0: Vec<Vec3> = w.blocks().iter().map(|b| b.position - c).collect();
+    let q0: Vec<_> = w.blocks().iter().map(|b| b.orientation).collect();
     w.begin_run();
     w.run(10, |_| true).expect("run");
-    assert!((w.master_angular_velocity(m).unwrap() - Vec3::z() * speed).norm() < 1e-12);
+    assert!((w.master_report(m).unwrap().angular_velocity - Vec3::z() * speed).norm() < 1e-12);
     // A slave's velocity is ω × r about the master centroid.
-    let b = &w.blocks[1];
+    let b = &w.blocks()[1];
     let want_v = (Vec3::z() * speed).cross(&(b.position - c));
     assert!((b.velocity - want_v).norm() < 1e-12);
     w.run(n as u64, |_| true).expect("run");
     let angle = n as f64 * speed * dt;
     let rot = UnitQuaternion::from_scaled_axis(Vec3::z() * angle);
-    assert!((w.master_centroid(m).unwrap() - c).norm() < 1e-12);
-    for (i, b) in w.blocks.iter().enumerate() {
+    assert!((w.master_report(m).unwrap().centroid - c).norm() < 1e-12);
+    for (i, b) in w.blocks().iter().enumerate() {
         let want = rot.transform_vector(&rel0[i]);
         assert!((b.position - c - want).norm() < 1e-12, "slave {i}");
         assert!((b.orientation.angle_to(&(rot * q0[i]))) < 1e-12);
@@ -400,7 +404,7 @@ fn slaves_do_not_contact_and_deformable_is_refused() {
         )
         .unwrap_err();
     assert!(e.to_string().contains("deformable"), "{e}");
-    assert_eq!(w.blocks.len(), 2);
+    assert_eq!(w.blocks().len(), 2);
 }
 
 /// GENM FILE form: existing blocks become slaves; a slave of another master is refused.
@@ -414,7 +418,7 @@ fn master_from_existing_blocks() {
     let m = w
         .add_master_spec(rigid(vec![]), MasterSlaves::Existing(vec![a, b]))
         .unwrap();
-    assert_eq!(w.blocks[a].master, Some(m));
+    assert_eq!(w.blocks()[a].master, Some(m));
     assert!(
         w.add_master_spec(rigid(vec![]), MasterSlaves::Existing(vec![b]))
             .is_err()
@@ -468,7 +472,7 @@ fn servo_holds_target_force_on_a_block_layer() {
     assert!(worst < 0.02, "worst relative error {worst}");
     // The layer "dilates" (the floor starts at once to rise 0.4 mm at 2 mm/s, MBND: 0.24% of
     // the target per step) and then "contracts" (it sinks back): the servo follows and holds the reaction within 2% throughout.
-    let z_before = w.master_centroid(plate).unwrap().z;
+    let z_before = w.master_report(plate).unwrap().centroid.z;
     for dir in [1.0, -1.0] {
         let up = PlaneBc::from_record(0, Vec3::z() * dir, 0.0004, 0.002, None, dt).unwrap();
         w.set_plane_bcs(0, vec![up]).unwrap();
@@ -484,7 +488,7 @@ fn servo_holds_target_force_on_a_block_layer() {
             "floor moving {dir}: worst relative error {worst}"
         );
         if dir > 0.0 {
-            let rise = w.master_centroid(plate).unwrap().z - z_before;
+            let rise = w.master_report(plate).unwrap().centroid.z - z_before;
             assert!((rise - 0.0004).abs() < 2e-5, "plate rose {rise}");
         }
     }
@@ -691,7 +695,7 @@ fn shearbox_library_matches_thesis_geometry() {
         let m = w
             .add_master_spec(rigid(vec![]), MasterSlaves::New(slaves))
             .expect("master");
-        assert!((w.master_centroid(m).unwrap() - at).norm() < 1e-12);
+        assert!((w.master_report(m).unwrap().centroid - at).norm() < 1e-12);
     }
     // Scale and rotation vector (GENM LIBRARY `scale r1 r2 r3`): a quarter turn about z maps the
     // lower box's long inside (x) onto y.
@@ -750,8 +754,12 @@ fn shear_box_servo_holds_normal_stress_while_shearing() {
         cells: [20, 20, 20],
         bsize: 0.05,
     };
-    let mut w =
-        World::new(init, &[(1e9, 0.25, 2650.0 * 9.81)], &[(kn, kn / 2.0, 0.0)]).expect("world");
+    let mut w = World::new(
+        init,
+        &[MaterialSpec::new(1e9, 0.25, 2650.0 * 9.81)],
+        &[ContactSpec::new(kn, kn / 2.0, 0.0)],
+    )
+    .expect("world");
     let dt = w.dt();
     let s: f64 = std::env::var("SB_SCALE")
         .ok()
@@ -821,15 +829,16 @@ fn shear_box_servo_holds_normal_stress_while_shearing() {
         .unwrap_or(8000);
     w.run(ncomp, |_| true).expect("compaction");
     w.set_gravity(G);
-    w.set_contact_props(0, 0, kn, kn / 2.0, 0.6009);
+    w.set_contact_props(0, 0, &ContactSpec::new(kn, kn / 2.0, 0.6009))
+        .expect("pair");
     w.begin_run();
     w.run(1000, |_| true).expect("settle");
     // EHBK at the ring top.
     let above: Vec<usize> = w
         .live_blocks()
         .filter(|&i| {
-            w.blocks[i].master.is_none()
-                && w.blocks[i].world_corners.iter().any(|c| c.z >= ring_top)
+            w.blocks()[i].master.is_none()
+                && w.blocks()[i].world_corners.iter().any(|c| c.z >= ring_top)
         })
         .collect();
     for i in above {
@@ -837,8 +846,8 @@ fn shear_box_servo_holds_normal_stress_while_shearing() {
     }
     let sample_top = w
         .live_blocks()
-        .filter(|&i| w.blocks[i].master.is_none())
-        .flat_map(|i| w.blocks[i].world_corners.iter().map(|c| c.z))
+        .filter(|&i| w.blocks()[i].master.is_none())
+        .flat_map(|i| w.blocks()[i].world_corners.iter().map(|c| c.z))
         .fold(f64::NEG_INFINITY, f64::max);
     // Plate 2 mm above the sample; servo to 60 kPa on the plate's 0.116 × 0.116 m.
     let probe = place(2, Vec3::new(0.5, 0.5, 0.5));
@@ -879,7 +888,7 @@ fn shear_box_servo_holds_normal_stress_while_shearing() {
     let shear = MasterBc::legacy(1, 0, 0, Vec3::x(), 0.005, 0.05, None, dt).expect("shear");
     w.set_master_bcs(lower, vec![shear, lock(1, dt), lock(2, dt)])
         .expect("bcs");
-    let z0 = w.master_centroid(plate).unwrap().z;
+    let z0 = w.master_report(plate).unwrap().centroid.z;
     w.begin_run();
     let n = (0.005 / (0.05 * dt)) as usize;
     let (mut worst_mean, mut worst_inst): (f64, f64) = (0.0, 0.0);
@@ -905,22 +914,22 @@ fn shear_box_servo_holds_normal_stress_while_shearing() {
             cnt = 0;
         }
         peak_shear = peak_shear.max(w.master_contact_force(ring).unwrap().0.x.abs());
-        if std::env::var_os("SB_TRACE").is_some() && w.cycle.is_multiple_of(200) {
+        if std::env::var_os("SB_TRACE").is_some() && w.cycle().is_multiple_of(200) {
             eprintln!(
                 "  c {} fz {:.1} ring fx {:.1} box fx {:.1}",
-                w.cycle,
+                w.cycle(),
                 fz,
                 w.master_contact_force(ring).unwrap().0.x,
                 w.master_contact_force(lower).unwrap().0.x
             );
         }
     }
-    let dz = w.master_centroid(plate).unwrap().z - z0;
+    let dz = w.master_report(plate).unwrap().centroid.z - z0;
     let moved = w.master_displacement(lower).unwrap().x;
     eprintln!(
         "shear box: {n} steps, box moved {moved:.4} m, plate dz {dz:+.2e} m, target {target:.1} N, worst 100-cycle mean error {worst_mean:.2e}, 500-cycle {worst_mean5:.2e}, worst instant {worst_inst:.2e}, peak ring |Fx| {peak_shear:.1} N ({} stones)",
         w.live_blocks()
-            .filter(|&i| w.blocks[i].master.is_none())
+            .filter(|&i| w.blocks()[i].master.is_none())
             .count()
     );
     assert!((moved - 0.005).abs() <= 0.05 * dt, "box moved {moved}");

@@ -1,7 +1,7 @@
 //! Analytical verification of the engine (issue 3 point 8). Each test names its source.
 //! Long variants are `#[ignore]`d: run them with `cargo test --test engine_physics -- --ignored`.
 
-use bloks3d::engine::{BlockSpec, InitParams, LawKind, World};
+use bloks3d::engine::{BlockSpec, ContactSpec, InitParams, LawKind, MaterialSpec, World};
 use bloks3d::geom::hull::convex_hull;
 use bloks3d::geom::{Polyhedron, Vec3};
 use nalgebra::UnitQuaternion;
@@ -68,8 +68,8 @@ fn world(s: &Setup) -> World {
     };
     World::new(
         init,
-        &[(1e9, 0.25, s.rho * s.g.norm())],
-        &[(s.kn, s.ks, s.tan_phi)],
+        &[MaterialSpec::new(1e9, 0.25, s.rho * s.g.norm())],
+        &[ContactSpec::new(s.kn, s.ks, s.tan_phi)],
     )
     .expect("world")
 }
@@ -103,23 +103,23 @@ fn free_fall_matches_half_g_t_squared() {
     let n = 2000;
     w.run(n, |_| true).expect("run");
     let t = n as f64 * w.dt();
-    let drop = z0 - w.blocks[i].position.z;
+    let drop = z0 - w.blocks()[i].position.z;
     let want = 0.5 * 9.81 * t * t;
     assert!(
         ((drop - want) / want).abs() < 1e-9,
         "drop {drop} want {want}"
     );
     // v at t − Δt/2.
-    let v = w.blocks[i].velocity.z;
+    let v = w.blocks()[i].velocity.z;
     let vw = -9.81 * (t - 0.5 * w.dt());
     assert!(((v - vw) / vw).abs() < 1e-9);
-    assert!(w.blocks[i].position.x == z0 && w.blocks[i].angular_velocity.norm() == 0.0);
+    assert!(w.blocks()[i].position.x == z0 && w.blocks()[i].angular_velocity.norm() == 0.0);
 }
 
 /// Equilibrium overlap of a cube resting on its four corners with the original's law:
 /// 4·(kn·d + K1·d^POWER2) = m·g (facts §4.7). POWER2 = 1: d = m·g / (4·(kn + K1)).
 fn rest_overlap(w: &World, m: f64, g: f64) -> f64 {
-    let p = w.pairs.props[0];
+    let p = w.pairs().props[0];
     m * g / (4.0 * (p.kn + p.k1))
 }
 
@@ -139,7 +139,7 @@ fn block_at_rest_on_plane_stays_at_rest() {
     let i = add(&mut w, cuboid(1.0, 1.0, 1.0), Vec3::new(c, c, c + 0.5 - d));
     w.begin_run();
     w.run(3000, |_| true).expect("run");
-    let b = &w.blocks[i];
+    let b = &w.blocks()[i];
     assert!((b.position.x - c).abs() < 1e-12 && (b.position.y - c).abs() < 1e-12);
     assert!(b.angular_velocity.norm() < 1e-9, "{:?}", b.angular_velocity);
     assert!(b.velocity.norm() < 1e-7, "{:?}", b.velocity);
@@ -197,14 +197,14 @@ fn incline(
 fn incline_stable_block_sticks_and_slides_just_below_phi() {
     for (phi, sticks, gldgrt) in [(40.1, true, 0.5), (39.9, false, 0.0)] {
         let (mut w, i, m) = incline(40.0, phi, 10.0, 10.0, 0.0, gldgrt);
-        let x0 = w.blocks[i].position.x;
+        let x0 = w.blocks()[i].position.x;
         w.begin_run();
         let dt = w.dt();
         w.run((1.0 / dt) as u64, |_| true).expect("run");
-        let x1 = w.blocks[i].position.x;
+        let x1 = w.blocks()[i].position.x;
         w.run((5.0 / dt) as u64, |_| true).expect("run");
-        let x2 = w.blocks[i].position.x;
-        let ks = w.pairs.props[0].ks;
+        let x2 = w.blocks()[i].position.x;
+        let ks = w.pairs().props[0].ks;
         let elastic = m * 9.81 * 40f64.to_radians().sin() / ks;
         if sticks {
             assert!(
@@ -213,7 +213,7 @@ fn incline_stable_block_sticks_and_slides_just_below_phi() {
                 x1 - x0
             );
             assert!((x2 - x1).abs() < 1e-9, "φ={phi}: still moving {}", x2 - x1);
-            assert!(w.blocks[i].velocity.norm() < 1e-9);
+            assert!(w.blocks()[i].velocity.norm() < 1e-9);
         } else {
             let a = 9.81
                 * (40f64.to_radians().sin() - phi.to_radians().tan() * 40f64.to_radians().cos());
@@ -237,9 +237,9 @@ fn incline_sliding_block_accelerates_at_g_sin_minus_mu_cos() {
     let n1 = (0.5 / dt) as u64;
     let n2 = (1.5 / dt) as u64;
     w.run(n1, |_| true).expect("run");
-    let (v1, t1) = (w.blocks[i].velocity.x, w.time);
+    let (v1, t1) = (w.blocks()[i].velocity.x, w.time());
     w.run(n2 - n1, |_| true).expect("run");
-    let (v2, t2) = (w.blocks[i].velocity.x, w.time);
+    let (v2, t2) = (w.blocks()[i].velocity.x, w.time());
     let a = (v2 - v1) / (t2 - t1);
     let (psi, phi) = (40f64.to_radians(), 20f64.to_radians());
     let want = 9.81 * (psi.sin() - phi.tan() * psi.cos());
@@ -260,9 +260,9 @@ fn incline_block_topples_exactly_when_b_over_h_below_tan_psi() {
         w.begin_run();
         let n = (3.0 / w.dt()) as u64;
         let mut max_tilt: f64 = 0.0;
-        let q0 = w.blocks[i].orientation;
+        let q0 = w.blocks()[i].orientation;
         w.run(n, |w| {
-            let tilt = (q0.inverse() * w.blocks[i].orientation).angle();
+            let tilt = (q0.inverse() * w.blocks()[i].orientation).angle();
             max_tilt = max_tilt.max(tilt);
             tilt < 0.6
         })
@@ -300,19 +300,18 @@ fn impact(ctdgrt: f64) -> (World, usize, f64) {
         cuboid(1.0, 1.0, 1.0),
         Vec3::new(c, c, c + 0.5 + 1e-3),
     );
-    let m = w.blocks[i].mass;
+    let m = w.blocks()[i].mass;
     let tc = std::f64::consts::PI * (m / (4.0 * s.kn)).sqrt();
     w.set_dt(tc / 2000.0);
     w.begin_run();
     w.step().expect("step");
-    w.blocks[i].velocity = Vec3::new(0.0, 0.0, -1.0);
-    w.reset_energy_guard();
+    w.set_block_motion(i, Vec3::new(0.0, 0.0, -1.0), Vec3::zeros());
     (w, i, m)
 }
 
 /// Runs an impact to separation; returns (rebound speed / impact speed, contact time).
 fn bounce(w: &mut World, i: usize) -> (f64, f64) {
-    let v_in = -w.blocks[i].velocity.z;
+    let v_in = -w.blocks()[i].velocity.z;
     let mut steps_in_contact = 0u64;
     let mut started = false;
     loop {
@@ -327,7 +326,7 @@ fn bounce(w: &mut World, i: usize) -> (f64, f64) {
         assert!(steps_in_contact < 1_000_000);
     }
     (
-        w.blocks[i].velocity.z / v_in,
+        w.blocks()[i].velocity.z / v_in,
         steps_in_contact as f64 * w.dt(),
     )
 }
@@ -339,7 +338,7 @@ fn bounce(w: &mut World, i: usize) -> (f64, f64) {
 #[test]
 fn undamped_impact_restitution_one_and_half_period_contact() {
     let (mut w, i, m) = impact(0.0);
-    let kn = w.pairs.props[0].kn;
+    let kn = w.pairs().props[0].kn;
     let (e, tc) = bounce(&mut w, i);
     let want = std::f64::consts::PI * (m / (4.0 * kn)).sqrt();
     assert!((e - 1.0).abs() < 0.01, "restitution {e}");
@@ -356,8 +355,8 @@ fn undamped_impact_restitution_one_and_half_period_contact() {
 #[test]
 fn damped_impact_matches_linear_spring_dashpot_restitution() {
     let (mut w, i, m) = impact(0.05);
-    let kn = w.pairs.props[0].kn;
-    let c_total = 4.0 * w.params.consts.aa3;
+    let kn = w.pairs().props[0].kn;
+    let c_total = 4.0 * w.params().consts.aa3;
     let k_total = 4.0 * kn;
     let zeta = c_total / (2.0 * (k_total * m).sqrt());
     assert!(zeta > 0.05 && zeta < 0.5, "ζ = {zeta}");
@@ -386,23 +385,22 @@ fn spinning(w_body: Vec3) -> (World, usize) {
     let mut w = world(&s);
     let c = centre(&s);
     let i = add(&mut w, cuboid(1.0, 2.0, 3.0), Vec3::new(c, c, c));
-    let q = w.blocks[i].orientation;
-    w.blocks[i].angular_velocity = q * w_body;
-    w.reset_energy_guard();
+    let q = w.blocks()[i].orientation;
+    w.set_block_motion(i, Vec3::zeros(), q * w_body);
     w.set_dt(1e-3);
-    // Not the start of a RUNN: no first-step halving of the given spin.
-    w.cycle = 1;
+    // As after RRST: no first-step halving of the given spin.
+    w.mark_restarted();
     (w, i)
 }
 
 fn torque_free(steps: u64) {
     let (mut w, i) = spinning(Vec3::new(0.3, 1.0, 0.5));
-    let l0 = w.blocks[i].angular_momentum();
-    let e0 = w.blocks[i].kinetic_energy();
+    let l0 = w.blocks()[i].angular_momentum();
+    let e0 = w.blocks()[i].kinetic_energy();
     let mut worst_l: f64 = 0.0;
     let mut worst_e: f64 = 0.0;
     w.run(steps, |w| {
-        let b = &w.blocks[i];
+        let b = &w.blocks()[i];
         worst_l = worst_l.max((b.angular_momentum().norm() / l0.norm() - 1.0).abs());
         worst_e = worst_e.max((b.kinetic_energy() / e0 - 1.0).abs());
         true
@@ -412,7 +410,7 @@ fn torque_free(steps: u64) {
     assert!(worst_l < 1e-9, "|L| drift {worst_l}");
     assert!(worst_e < 1e-6, "KE drift {worst_e}");
     // The body is asymmetric and tumbles: the body-frame ω changed (the test is not trivial).
-    let b = &w.blocks[i];
+    let b = &w.blocks()[i];
     let wb = b.orientation.inverse_transform_vector(&b.angular_velocity);
     assert!((wb - Vec3::new(0.3, 1.0, 0.5)).norm() > 0.05);
 }
@@ -442,7 +440,7 @@ fn intermediate_axis_flips_others_stable() {
         let (mut w, i) = spinning(wb);
         let mut min_along: f64 = 2.0;
         w.run(20_000, |w| {
-            let b = &w.blocks[i];
+            let b = &w.blocks()[i];
             let now = b.orientation.inverse_transform_vector(&b.angular_velocity);
             min_along = min_along.min(now[axis]);
             true
@@ -471,7 +469,7 @@ fn master_of_two_cubes_rests_on_plane() {
     let c = centre(&s);
     w.add_plane(0, Vec3::new(c, c, c), Vec3::z(), vec![])
         .expect("plane");
-    let p = w.pairs.props[0];
+    let p = w.pairs().props[0];
     let m = 2.0 * s.rho;
     let d = m * 9.81 / (8.0 * (p.kn + p.k1));
     let a = add(
@@ -485,15 +483,15 @@ fn master_of_two_cubes_rests_on_plane() {
         Vec3::new(c + 0.5, c, c + 0.5 - d),
     );
     let mi = w.add_master_of_blocks(vec![a, b], 0).expect("master");
-    assert!((w.masters[mi].mass - m).abs() < 1e-9);
+    assert!((w.masters()[mi].mass - m).abs() < 1e-9);
     // Composite inertia about the long axis's perpendicular: 2·(m₁(1+1)/12 + m₁·0.5²).
     let m1 = s.rho;
-    assert!((w.masters[mi].moments.z - 2.0 * (m1 * 2.0 / 12.0 + m1 * 0.25)).abs() < 1e-6);
+    assert!((w.masters()[mi].moments.z - 2.0 * (m1 * 2.0 / 12.0 + m1 * 0.25)).abs() < 1e-6);
     w.begin_run();
     w.run(3000, |_| true).expect("run");
-    let ms = &w.masters[mi];
+    let ms = &w.masters()[mi];
     assert!((ms.position.x - c).abs() < 1e-9 && ms.velocity.norm() < 1e-7);
-    let overlap = c + 0.5 - w.blocks[a].position.z;
+    let overlap = c + 0.5 - w.blocks()[a].position.z;
     assert!(
         ((overlap - d) / d).abs() < 0.01,
         "overlap {overlap}, static {d}"
@@ -516,7 +514,7 @@ fn driven_master_pushes_a_block() {
     let c = centre(&s);
     w.add_plane(0, Vec3::new(c, c, c), Vec3::z(), vec![])
         .expect("plane");
-    let p = w.pairs.props[0];
+    let p = w.pairs().props[0];
     let d = s.rho * 9.81 / (4.0 * (p.kn + p.k1));
     let cube = add(&mut w, cuboid(1.0, 1.0, 1.0), Vec3::new(c, c, c + 0.5 - d));
     let plate = add(
@@ -533,15 +531,15 @@ fn driven_master_pushes_a_block() {
         },
     );
     w.begin_run();
-    let x0 = w.blocks[cube].position.x;
+    let x0 = w.blocks()[cube].position.x;
     let n = (1.0 / w.dt()) as u64;
     w.run(n, |_| true).expect("run");
-    let moved = w.blocks[cube].position.x - x0;
+    let moved = w.blocks()[cube].position.x - x0;
     // The plate reaches the cube after 0.05 m; by 1 s it has pushed it at least 0.05 m.
-    let v = w.blocks[cube].velocity.x;
+    let v = w.blocks()[cube].velocity.x;
     assert!(moved > 0.05 - 1e-3, "cube moved {moved}");
     assert!((0.1 - 1e-3..=0.2 + 1e-3).contains(&v), "cube speed {v}");
-    let travelled = w.masters[mi].position.x - (c - 0.65);
+    let travelled = w.masters()[mi].position.x - (c - 0.65);
     assert!(
         (travelled - 0.1 * n as f64 * w.dt()).abs() < 1e-9,
         "plate moved {travelled}"

@@ -6,7 +6,7 @@
 use bloks3d::contact::wall::{WallPlane, detect_wall};
 use bloks3d::contact::{ContactGeometry, ContactState, DetectParams, PosedBlock, detect_pair};
 use bloks3d::engine::scenario::{PileSpec, dropped_pile};
-use bloks3d::engine::{BlockSpec, InitParams, Other, World};
+use bloks3d::engine::{BlockSpec, ContactSpec, InitParams, MaterialSpec, Other, World};
 use bloks3d::geom::Vec3;
 use bloks3d::geom::hull::convex_hull;
 use nalgebra::UnitQuaternion;
@@ -17,16 +17,16 @@ use std::collections::BTreeSet;
 /// cold detection; compared with the engine's contacts.
 fn brute_force_contacts(w: &World) -> BTreeSet<(usize, Other)> {
     let mut out = BTreeSet::new();
-    let mut params = DetectParams::new(w.params.consts.tolctc, w.params.init.frac);
-    params.method = w.params.cp_method;
-    let n = w.blocks.len();
+    let mut params = DetectParams::new(w.params().consts.tolctc, w.params().init.frac);
+    params.method = w.params().cp_method;
+    let n = w.blocks().len();
     for i in 0..n {
-        let a = &w.blocks[i];
+        let a = &w.blocks()[i];
         if !a.alive {
             continue;
         }
         for j in i + 1..n {
-            let b = &w.blocks[j];
+            let b = &w.blocks()[j];
             if !b.alive || (a.fixed && b.fixed) {
                 continue;
             }
@@ -44,7 +44,7 @@ fn brute_force_contacts(w: &World) -> BTreeSet<(usize, Other)> {
         if a.fixed {
             continue;
         }
-        for (k, p) in w.planes.iter().enumerate() {
+        for (k, p) in w.planes().iter().enumerate() {
             if !p.alive {
                 continue;
             }
@@ -92,9 +92,14 @@ fn grid_never_misses(blocks: usize, steps: u64) {
     let mut disagree = 0usize;
     for step in 0..steps {
         w.step().expect("step");
-        let engine: BTreeSet<(usize, Other)> = w.contact_keys().into_iter().collect();
+        let engine: BTreeSet<(usize, Other)> = w
+            .slots()
+            .iter()
+            .filter(|s| s.touching())
+            .map(|s| (s.a as usize, s.b))
+            .collect();
         let candidates: BTreeSet<(usize, Other)> =
-            w.slots.iter().map(|s| (s.a as usize, s.b)).collect();
+            w.slots().iter().map(|s| (s.a as usize, s.b)).collect();
         let brute = brute_force_contacts(&w);
         max_contacts = max_contacts.max(brute.len());
         seen += brute.len();
@@ -106,7 +111,7 @@ fn grid_never_misses(blocks: usize, steps: u64) {
         }
         for key in brute.symmetric_difference(&engine) {
             let depth = w
-                .slots
+                .slots()
                 .iter()
                 .find(|s| (s.a as usize, s.b) == *key)
                 .map(|s| s.force.max_depth)
@@ -192,16 +197,20 @@ fn continuation_from_serialised_state_is_bit_exact() {
     })
     .expect("pile");
     // Cover every kind of state: a fixed block, a master of two blocks, a moving wall.
-    w.blocks[0].fixed = true;
+    w.set_block_fixed(0, true);
     w.add_master_of_blocks(vec![1, 2], 0).expect("master");
-    w.planes[1].bcs.push(bloks3d::engine::PlaneBc {
-        direction: Vec3::x(),
-        kind: bloks3d::engine::PlaneMotionKind::Sine {
-            amplitude: 0.002,
-            frequency: 20.0,
-        },
-        nsteps: 100_000,
-    });
+    w.set_plane_bcs(
+        1,
+        vec![bloks3d::engine::PlaneBc {
+            direction: Vec3::x(),
+            kind: bloks3d::engine::PlaneMotionKind::Sine {
+                amplitude: 0.002,
+                frequency: 20.0,
+            },
+            nsteps: 100_000,
+        }],
+    )
+    .expect("plane bcs");
     w.begin_run();
     w.run(2500, |_| true).expect("run");
     let bytes = w.state_bytes();
@@ -233,7 +242,12 @@ fn stack_of_three_blocks_stays_stacked() {
         cells: [10, 10, 10],
         bsize: 2.0,
     };
-    let mut w = World::new(init, &[(1e9, 0.25, 2600.0 * 9.81)], &[(1e8, 5e7, 0.5)]).expect("w");
+    let mut w = World::new(
+        init,
+        &[MaterialSpec::new(1e9, 0.25, 2600.0 * 9.81)],
+        &[ContactSpec::new(1e8, 5e7, 0.5)],
+    )
+    .expect("w");
     w.add_plane(0, Vec3::new(10.0, 10.0, 5.0), Vec3::z(), vec![])
         .expect("plane");
     let mut pts = Vec::new();
@@ -262,7 +276,7 @@ fn stack_of_three_blocks_stays_stacked() {
     w.begin_run();
     w.run(4000, |_| true).expect("run");
     for (k, &i) in ids.iter().enumerate() {
-        let b = &w.blocks[i];
+        let b = &w.blocks()[i];
         assert!((b.position.x - 10.0).abs() < 1e-6 && (b.position.y - 10.0).abs() < 1e-6);
         assert!(
             (b.position.z - (5.5 + k as f64)).abs() < 1e-3,
@@ -278,7 +292,7 @@ fn stack_of_three_blocks_stays_stacked() {
     }
     // Three interfaces in contact, overlaps 3 : 2 : 1 of one weight's (bottom to top).
     assert_eq!(w.contact_count(), 3);
-    let z: Vec<f64> = ids.iter().map(|&i| w.blocks[i].position.z).collect();
+    let z: Vec<f64> = ids.iter().map(|&i| w.blocks()[i].position.z).collect();
     let d1 = 5.5 - z[0];
     let d2 = (z[0] + 1.0) - z[1];
     let d3 = (z[1] + 1.0) - z[2];

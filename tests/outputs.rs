@@ -537,3 +537,55 @@ print(len(files), g.GetNumberOfCells(), sorted(types), ",".join(names))
         .count();
     assert!(pngs >= 3, "{pngs} PNGs");
 }
+
+/// Issue 12 point 3: what the outputs report is the force the engine applied. On a settling
+/// pile with a two-stone master: each contact's per-point forces (`ContactReport`) sum to the
+/// force the engine put on A, bit for bit, and the master force `masters.csv` writes (summed
+/// from the snapshot's per-point forces) equals the engine's own resultant on the slaves.
+#[test]
+fn output_forces_are_the_forces_the_engine_applied() {
+    use bloks3d::commands::session::snapshot_of;
+    use bloks3d::engine::scenario::{PileSpec, dropped_pile};
+    let mut w = dropped_pile(&PileSpec {
+        blocks: 60,
+        gravity: 200.0,
+        kn: 2e6,
+        agitation: 0.2,
+        drop_speed: 0.5,
+        gldgrt: 0.02,
+        ..PileSpec::default()
+    })
+    .expect("pile");
+    let m = w.add_master_of_blocks(vec![1, 2], 0).expect("master");
+    w.begin_run();
+    w.run(2500, |_| true).expect("run");
+    let mut with_dashpot = 0;
+    for c in w.contacts() {
+        let n = c.plane.normal;
+        let mut sum = Vec3::zeros();
+        for p in &c.point_forces {
+            if p.normal > 0.0 {
+                sum += p.on_a(&n);
+            }
+        }
+        assert_eq!(sum, c.force_a, "contact {} – {:?}", c.a, c.b);
+        if c.point_forces.iter().map(|p| p.normal).sum::<f64>() != c.normal_sum {
+            with_dashpot += 1;
+        }
+    }
+    assert!(w.contact_count() > 20, "{}", w.contact_count());
+    assert!(
+        with_dashpot > 0,
+        "the dashpots must show in the point forces"
+    );
+    let mut s = Snapshot::empty();
+    snapshot_of(&w, &[], &mut s);
+    let view = s.masters.iter().find(|v| v.id == m).expect("master view");
+    let (f_out, _) = s.master_resultant(view);
+    let (f_engine, _) = w.master_contact_force(m).expect("master");
+    assert!(f_engine.norm() > 0.0, "the master must be in contact");
+    assert!(
+        (f_out - f_engine).norm() <= 1e-9 * f_engine.norm(),
+        "output {f_out:?} against engine {f_engine:?}"
+    );
+}

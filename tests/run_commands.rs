@@ -88,9 +88,9 @@ fn cblk_copy_is_where_cblk_put_it() {
         c("CBLK\n0 1 0.0 0.2 0.0\n"),
     ]);
     let w = r.s.world.as_ref().unwrap();
-    assert_eq!(w.blocks.len(), 4);
+    assert_eq!(w.blocks().len(), 4);
     for k in 0..2 {
-        let (a, b) = (&w.blocks[k], &w.blocks[k + 2]);
+        let (a, b) = (&w.blocks()[k], &w.blocks()[k + 2]);
         assert_eq!(b.position, a.position + Vec3::new(0.0, 0.2, 0.0));
         assert_eq!(b.mass, a.mass);
         assert_eq!(b.velocity, Vec3::zeros());
@@ -112,7 +112,7 @@ fn ehbk_removes_exactly_the_blocks_with_a_corner_above_the_height() {
         c("EHBK\n0.32\n"),
     ]);
     let w = r.s.world.as_ref().unwrap();
-    let alive: Vec<bool> = w.blocks.iter().map(|b| b.alive).collect();
+    let alive: Vec<bool> = w.blocks().iter().map(|b| b.alive).collect();
     assert_eq!(alive, vec![true, false, false]);
 }
 
@@ -134,7 +134,7 @@ fn ehbk_direction_and_ebkr_box() {
         c("EBKR\n0.2 0.35 0.55 0.7 0.0 1.0\n"),
     ]);
     let w = r.s.world.as_ref().unwrap();
-    let alive: Vec<bool> = w.blocks.iter().map(|b| b.alive).collect();
+    let alive: Vec<bool> = w.blocks().iter().map(|b| b.alive).collect();
     // Block 2 reaches x = 0.525 ≥ 0.45; block 3 has corners inside the box.
     assert_eq!(alive, vec![true, true, false, false]);
 }
@@ -158,8 +158,8 @@ fn ebnd_removes_the_plane() {
     assert!(kept.s.world.as_ref().unwrap().contact_count() > 0);
     let r = body(true);
     let w = r.s.world.as_ref().unwrap();
-    assert!(!w.planes[0].alive);
-    assert!(w.planes[1].alive);
+    assert!(!w.planes()[0].alive);
+    assert!(w.planes()[1].alive);
     assert_eq!(w.contact_count(), 0);
 }
 
@@ -179,7 +179,7 @@ fn afrc_force_shows_in_the_acceleration_from_the_given_cycle() {
         vec![0],
     );
     let w = r.s.world.as_ref().unwrap();
-    let (m, dt) = (w.blocks[0].mass, w.dt());
+    let (m, dt) = (w.blocks()[0].mass, w.dt());
     let text = std::fs::read_to_string(r.dir.path().join("out/blocks.csv")).unwrap();
     let vx: Vec<f64> = text
         .lines()
@@ -198,7 +198,7 @@ fn afrc_force_shows_in_the_acceleration_from_the_given_cycle() {
             k + 7
         );
     }
-    assert_eq!(w.blocks[0].const_force.x, 2.0);
+    assert_eq!(w.blocks()[0].const_force.x, 2.0);
 }
 
 /// ZVEL (facts §2): every velocity zero after a fall.
@@ -211,8 +211,8 @@ fn zvel_zeroes_velocities() {
         c("ZVEL\n"),
     ]);
     let w = r.s.world.as_ref().unwrap();
-    assert!(w.total_cycles == 20);
-    for b in &w.blocks {
+    assert!(w.total_cycles() == 20);
+    for b in w.blocks() {
         assert_eq!(b.velocity, Vec3::zeros());
         assert_eq!(b.angular_velocity, Vec3::zeros());
     }
@@ -230,9 +230,9 @@ fn runn_logs_blocks_eliminated_outside_the_domain() {
         c("RUNN\n10000 10000 10000 1000000\n"),
     ]);
     let w = r.s.world.as_ref().unwrap();
-    assert_eq!(w.eliminations.len(), 1);
-    assert_eq!(w.eliminations[0].block, 0);
-    assert!(w.eliminations[0].position.z < 0.025);
+    assert_eq!(w.eliminations().len(), 1);
+    assert_eq!(w.eliminations()[0].block, 0);
+    assert!(w.eliminations()[0].position.z < 0.025);
     let log = std::fs::read_to_string(r.dir.path().join("out/run.log")).unwrap();
     let line = log
         .lines()
@@ -268,7 +268,7 @@ fn genb_library_is_seeded_and_follows_the_gradation() {
     );
     assert_eq!(wa.state_hash_hex(), wb.state_hash_hex());
     assert_ne!(wa.state_hash_hex(), wd.state_hash_hex());
-    for bl in &wa.blocks {
+    for bl in wa.blocks() {
         let s = bl.volume.cbrt();
         assert!((0.03 - 1e-12..=0.045 + 1e-12).contains(&s), "size {s}");
         assert_eq!(bl.prototype, Some(0));
@@ -290,7 +290,7 @@ fn chng_and_amat_change_what_they_say() {
         c("CHNG\nMATERIALTYPE BLOCK 0 0 1\n"),
     ]);
     let w = r.s.world.as_ref().unwrap();
-    let b = &w.blocks[0];
+    let b = &w.blocks()[0];
     assert_eq!(b.const_force, Vec3::new(0.0, 0.0, -20.0) * b.mass);
     let dt0 = 0.15 * 2.0 * (26000.0 / 9.81 * 0.03f64.powi(3) / 2.0e7).sqrt();
     assert!(
@@ -299,11 +299,11 @@ fn chng_and_amat_change_what_they_say() {
         w.dt(),
         dt0 * 0.5
     );
-    assert_eq!(w.materials.len(), 2);
-    assert_eq!(w.pairs.props.len(), 3);
+    assert_eq!(w.materials().len(), 2);
+    assert_eq!(w.pairs().props.len(), 3);
     // ρ = γ/|g| with the gravity of that moment (CHNG GRAVITY made it 20 m/s²).
-    assert_eq!(w.materials[1].density, 19600.0 / 20.0);
-    assert_eq!(w.pairs.props[2].tan_phi, 0.3);
+    assert_eq!(w.materials()[1].density, 19600.0 / 20.0);
+    assert_eq!(w.pairs().props[2].tan_phi, 0.3);
     assert_eq!(b.material, 1);
 }
 
@@ -320,9 +320,9 @@ fn mbnd_moves_the_plane_and_skct_skips_contacts() {
     let w = r.s.world.as_ref().unwrap();
     let want = 0.1 + 10.0 * 0.5 * w.dt();
     assert!(
-        (w.planes[0].point.z - want).abs() < 1e-15,
+        (w.planes()[0].point.z - want).abs() < 1e-15,
         "{}",
-        w.planes[0].point.z
+        w.planes()[0].point.z
     );
 
     let r = run(&[
@@ -333,7 +333,7 @@ fn mbnd_moves_the_plane_and_skct_skips_contacts() {
         c("RUNN\n5 5 5 1000000\n"),
     ]);
     let w = r.s.world.as_ref().unwrap();
-    assert_eq!(w.skip_materials, vec![(0, 0)]);
+    assert!(w.is_skipped(0, 0));
     assert_eq!(w.contact_count(), 0);
 }
 
@@ -362,8 +362,8 @@ fn rrst_reads_what_an_earlier_stage_wrote() {
     assert!(dir.path().join("out/st_2").is_file());
     assert_eq!(f.cycles, 7);
     let w = s.world.as_ref().unwrap();
-    assert!(w.restarted);
-    assert_eq!(w.total_cycles, 7);
+    assert!(w.restarted());
+    assert_eq!(w.total_cycles(), 7);
 }
 
 /// GENM LIBRARY (facts §2 GENM): the loading plate of libraries/shearbox-poly12.lib becomes a
@@ -386,8 +386,8 @@ fn genm_library_master_moves_by_its_mblk_bc() {
     );
     let w = r.s.world.as_ref().unwrap();
     assert_eq!(w.master_count(), 1);
-    assert_eq!(w.blocks.len(), 1);
-    assert_eq!(w.blocks[0].master, Some(0));
+    assert_eq!(w.blocks().len(), 1);
+    assert_eq!(w.blocks()[0].master, Some(0));
     let d = w.master_displacement(0).unwrap();
     let want = 10.0 * 0.5 * w.dt();
     // Summed increments: equal to round-off (the centroid is recomputed from the slaves).
@@ -428,8 +428,8 @@ fn cnfg_2d_blocks_stay_in_the_x_z_plane() {
         c("RUNN\n20 20 20 1000000\n"),
     ]);
     let w = r.s.world.as_ref().unwrap();
-    assert!(w.params.two_d);
-    for b in &w.blocks {
+    assert!(w.params().two_d);
+    for b in w.blocks() {
         assert!((b.position.y - 1.0).abs() < 1e-12, "{}", b.position.y);
         assert_eq!(b.velocity.y, 0.0);
         assert!(b.velocity.z < 0.0);
@@ -497,7 +497,7 @@ fn pressure_bc_from_a_deck_approaches_then_holds_the_target_force() {
     let mut s = r.s;
     let w = s.world.as_mut().unwrap();
     // Holding: z is no longer displacement-controlled (x and y still are, by their locks).
-    let ctl = w.masters[0].control.translation;
+    let ctl = w.masters()[0].control.translation;
     assert!(
         ctl[0].is_some() && ctl[1].is_some() && ctl[2].is_none(),
         "{ctl:?}"

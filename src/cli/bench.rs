@@ -100,7 +100,7 @@ pub fn run(args: Args) -> anyhow::Result<i32> {
     println!(
         "pile: {n} blocks, {:.1} corners per block, {} contacts ({:.2} per block), {} candidate pairs",
         settled
-            .blocks
+            .blocks()
             .iter()
             .filter(|b| b.alive)
             .map(|b| b.shape.corners.len())
@@ -108,7 +108,7 @@ pub fn run(args: Args) -> anyhow::Result<i32> {
             / n.max(1) as f64,
         settled.contact_count(),
         settled.contact_count() as f64 / n.max(1) as f64,
-        settled.slots.len()
+        settled.slots().len()
     );
     let mut hashes = Vec::new();
     for &threads in &args.threads {
@@ -118,7 +118,7 @@ pub fn run(args: Args) -> anyhow::Result<i32> {
             .context("building the thread pool")?;
         let mut w = settled.clone();
         w.refresh_derived();
-        w.params.rough_update = !args.full_checks;
+        w.set_rough_update(!args.full_checks);
         let (secs, timings) = pool.install(|| -> anyhow::Result<_> {
             // One warm-up step (lists built, caches warm), then timing.
             w.step()?;
@@ -151,7 +151,7 @@ pub fn run(args: Args) -> anyhow::Result<i32> {
         per(m.blocks),
         per(m.shapes),
         per(m.contacts),
-        std::mem::size_of::<crate::engine::world::PairSlot>(),
+        std::mem::size_of::<crate::engine::PairSlot>(),
         per(m.scratch)
     );
     for (t, h) in &hashes {

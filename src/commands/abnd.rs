@@ -70,38 +70,28 @@ fn parse(r: &mut Reader<'_>, _cx: &ParseCx<'_>) -> PResult<Box<dyn Command>> {
     Ok(Box::new(Abnd { boundaries }))
 }
 
-/// The engine's plane BCs from boundary BC records (facts §2 ABND): ftype 0 moves speed·DT·d
-/// per step for nsteps = trunc(value/(speed·DT)) (no guard for speed 0, as the original: the
-/// quotient saturates), ftype 1 is a sine of amplitude `value` and frequency `speed` for
-/// nsteps = trunc(duration/DT). The original's out-of-bounds write that zeroes the x-direction
-/// of the second and later BCs is not reproduced.
-pub fn plane_bcs(bcs: &[BoundaryBc], dt: f64) -> Vec<crate::engine::PlaneBc> {
-    use crate::engine::{PlaneBc, PlaneMotionKind};
+/// The engine's plane BCs from boundary BC records (facts §2 ABND; the rule itself is
+/// [`crate::engine::PlaneBc::from_record`]): ftype 0 moves speed·DT·d per step for
+/// nsteps = trunc(value/(speed·DT)), ftype 1 is a sine of amplitude `value` and frequency
+/// `speed` for nsteps = trunc(duration/DT). The original's out-of-bounds write that zeroes the
+/// x-direction of the second and later BCs is not reproduced.
+pub fn plane_bcs(
+    cmd: &'static str,
+    bcs: &[BoundaryBc],
+    dt: f64,
+) -> Result<Vec<crate::engine::PlaneBc>, RunError> {
     bcs.iter()
         .map(|bc| {
             let [dx, dy, dz] = super::v3(&bc.dir);
-            let (kind, nsteps) = if bc.ftype.value == 1 {
-                let dur = bc.duration.as_ref().map_or(0.0, |d| d.value);
-                (
-                    PlaneMotionKind::Sine {
-                        amplitude: bc.value.value,
-                        frequency: bc.speed.value,
-                    },
-                    (dur / dt).trunc() as i64,
-                )
-            } else {
-                (
-                    PlaneMotionKind::Constant {
-                        speed: bc.speed.value,
-                    },
-                    (bc.value.value / (bc.speed.value * dt)).trunc() as i64,
-                )
-            };
-            PlaneBc {
-                direction: crate::geom::Vec3::new(dx, dy, dz),
-                kind,
-                nsteps,
-            }
+            crate::engine::PlaneBc::from_record(
+                bc.ftype.value,
+                crate::geom::Vec3::new(dx, dy, dz),
+                bc.value.value,
+                bc.speed.value,
+                bc.duration.as_ref().map(|d| d.value),
+                dt,
+            )
+            .map_err(|e| RunError::cmd(cmd, e.to_string()))
         })
         .collect()
 }
@@ -111,26 +101,26 @@ impl Command for Abnd {
     fn apply(&self, s: &mut Session) -> Result<(), RunError> {
         let cap = s.state.capacity.2;
         let w = s.world("ABND")?;
-        if w.planes.len() + self.boundaries.len() > cap {
+        if w.planes().len() + self.boundaries.len() > cap {
             return Err(RunError::cmd(
                 "ABND",
                 format!(
                     "{} boundaries would exceed the capacity {cap} (CNFG MAXBOUNDARYNUM)",
-                    w.planes.len() + self.boundaries.len()
+                    w.planes().len() + self.boundaries.len()
                 ),
             ));
         }
         let dt = w.dt();
         let mut added = Vec::new();
         for b in &self.boundaries {
-            let mat = Session::index("ABND", "material", b.mattype.value, w.materials.len())?;
+            let mat = Session::index("ABND", "material", b.mattype.value, w.materials().len())?;
             let [px, py, pz] = super::v3(&b.point);
             let [nx, ny, nz] = super::v3(&b.normal);
             let k = w.add_plane(
                 mat,
                 crate::geom::Vec3::new(px, py, pz),
                 crate::geom::Vec3::new(nx, ny, nz),
-                plane_bcs(&b.bcs, dt),
+                plane_bcs("ABND", &b.bcs, dt)?,
             )?;
             added.push(k.to_string());
         }

@@ -50,7 +50,7 @@ impl Command for Afdm {
     /// At each record's cycle (within a RUNN) the block's constant force is replaced (facts §2
     /// AFDM).
     fn apply(&self, s: &mut Session) -> Result<(), RunError> {
-        let n = s.world("AFDM")?.blocks.len();
+        let n = s.world("AFDM")?.blocks().len();
         for r in &self.records {
             let block = Session::index("AFDM", "block", r.block.value, n)?;
             let cycle = u64::try_from(r.cycle.value)

@@ -42,11 +42,10 @@ impl Command for Afrc {
     /// replaces the pending one and a later RUNN reaching the cycle adds it again (facts §2).
     fn apply(&self, s: &mut Session) -> Result<(), RunError> {
         let w = s.world("AFRC")?;
-        let block = Session::index("AFRC", "block", self.block.value, w.blocks.len())?;
+        let block = Session::index("AFRC", "block", self.block.value, w.blocks().len())?;
         let [x, y, z] = super::v3(&self.vector);
         let cycle = u64::try_from(self.cycle.value)
             .map_err(|_| RunError::cmd("AFRC", "the cycle must not be negative"))?;
-        w.loads.clear();
         w.schedule_load(crate::engine::ScheduledLoad {
             block,
             cycle,

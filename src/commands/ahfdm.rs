@@ -63,7 +63,7 @@ impl Command for Ahfdm {
     /// From each record's cycle on, the block's constant force is d·(F0 + A(1 − cos 2πf(c −
     /// cycle)DT)) (facts §2 AHFDM).
     fn apply(&self, s: &mut Session) -> Result<(), RunError> {
-        let n = s.world("AHFDM")?.blocks.len();
+        let n = s.world("AHFDM")?.blocks().len();
         for r in &self.records {
             let block = Session::index("AHFDM", "block", r.block.value, n)?;
             let cycle = u64::try_from(r.cycle.value)

@@ -4,8 +4,8 @@
 //! from the number of records before the next command.
 
 use super::init::{
-    ContactProp, Material, fmt_tables, read_contacts, read_materials, validate_contacts,
-    validate_materials,
+    ContactProp, Material, contact_specs, fmt_tables, material_specs, read_contacts,
+    read_materials, validate_contacts, validate_materials,
 };
 use super::session::{RunError, Session};
 use super::{Command, CommandSpec, DeckState, Layer, ParseCx, Validate};
@@ -68,40 +68,13 @@ impl Command for Amat {
     /// Adds materials and their pair rows (lower triangle by rows, facts §2 AMAT); DT and
     /// damping are not recomputed.
     fn apply(&self, s: &mut Session) -> Result<(), RunError> {
-        use crate::engine::{Material, PairProps};
         let w = s.world("AMAT")?;
-        let g = w.params.init.gravity.norm();
-        let first = w.materials.len();
-        let want = (first + self.materials.len()) * (first + self.materials.len() + 1) / 2
-            - first * (first + 1) / 2;
-        if self.contacts.len() != want {
-            return Err(RunError::cmd(
-                "AMAT",
-                format!(
-                    "{} new materials after {first} need {want} pair records, the deck gives {}",
-                    self.materials.len(),
-                    self.contacts.len()
-                ),
-            ));
-        }
-        for m in &self.materials {
-            w.materials.push(Material {
-                e: m.e.value,
-                nu: m.nu.value,
-                density: m.gamma.value / g,
-            });
-        }
-        let init = &w.params.init;
-        for c in &self.contacts {
-            w.pairs.props.push(PairProps {
-                kn: c.kn.value,
-                ks: c.ks.value,
-                tan_phi: c.tan_phi.value,
-                k1: crate::engine::params::k1_of(c.kn.value, init.bsizav, init.power2, init.frac),
-            });
-        }
-        w.pairs.nmat = w.materials.len();
-        let n = w.materials.len();
+        let first = w.materials().len();
+        w.add_materials(
+            &material_specs(&self.materials),
+            &contact_specs(&self.contacts),
+        )?;
+        let n = w.materials().len();
         s.log(
             "AMAT",
             &format!("materials {first}..{} added ({n} in all)", n - 1),

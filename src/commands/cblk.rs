@@ -41,13 +41,12 @@ impl Command for Cblk {
     /// deleted slots stay deleted; contacts with both blocks in the range are duplicated and
     /// shifted. Writes `<base>_0`.
     fn apply(&self, s: &mut Session) -> Result<(), RunError> {
-        use crate::engine::Other;
         let n = self.copies();
         s.check_block_capacity("CBLK", n)?;
         let [dx, dy, dz] = super::v3(&self.shift);
         let d = crate::geom::Vec3::new(dx, dy, dz);
         let w = s.world("CBLK")?;
-        let nb = w.blocks.len();
+        let nb = w.blocks().len();
         let n1 = Session::index("CBLK", "block n1", self.n1.value, nb)?;
         let n2 = Session::index("CBLK", "block n2", self.n2.value, nb)?;
         if n2 < n1 {
@@ -56,49 +55,8 @@ impl Command for Cblk {
                 format!("n2 = {n2} is below n1 = {n1}"),
             ));
         }
-        if let Some(i) = (n1..=n2).find(|&i| w.blocks[i].master.is_some()) {
-            return Err(RunError::cmd(
-                "CBLK",
-                format!("block {i} belongs to a master; only individual blocks can be copied"),
-            ));
-        }
-        let off = nb - n1;
-        for i in n1..=n2 {
-            let mut b = w.blocks[i].clone();
-            b.position += d;
-            b.grid_ref = b.position;
-            b.velocity = crate::geom::Vec3::zeros();
-            b.angular_velocity = crate::geom::Vec3::zeros();
-            b.contact_force = crate::geom::Vec3::zeros();
-            b.contact_moment = crate::geom::Vec3::zeros();
-            b.update_world_corners();
-            w.blocks.push(b);
-        }
-        let in_range = |j: u32| (n1..=n2).contains(&(j as usize));
-        let copies: Vec<_> = w
-            .slots
-            .iter()
-            .filter(|sl| matches!(sl.b, Other::Block(j) if in_range(j)) && in_range(sl.a))
-            .cloned()
-            .map(|mut sl| {
-                sl.a += off as u32;
-                if let Other::Block(j) = sl.b {
-                    sl.b = Other::Block(j + off as u32);
-                }
-                sl.geom.plane.point += d;
-                for p in sl.geom.points.as_mut_slice() {
-                    p.position += d;
-                }
-                sl.warm = None;
-                sl
-            })
-            .collect();
-        let mut copies = copies;
-        copies.sort_by_key(|sl| (sl.a, sl.b));
-        w.slots.extend(copies);
-        w.rebuild = true;
-        w.reset_energy_guard();
-        let live = (nb..nb + n).filter(|&i| w.blocks[i].alive).count();
+        w.copy_blocks(n1, n2, d)?;
+        let live = (nb..nb + n).filter(|&i| w.blocks()[i].alive).count();
         s.log(
             "CBLK",
             &format!(

@@ -137,28 +137,7 @@ impl Command for Chng {
         let effect = match self {
             Chng::Timestep(f) => {
                 let f = f.value;
-                let rho_min = w
-                    .materials
-                    .iter()
-                    .map(|m| m.density)
-                    .fold(f64::INFINITY, f64::min);
-                let kn00 = w.pairs.props[0].kn;
-                w.params.init.frac = f;
-                let init = w.params.init.clone();
-                let dt = f * 2.0 * (rho_min * init.bsizmn.powi(3) / kn00).sqrt();
-                let (a1, a2) = crate::engine::params::global_damping(&init, rho_min, kn00, dt);
-                let c = &mut w.params.consts;
-                c.dt = dt;
-                c.aa1 = a1;
-                c.aa2 = a2;
-                c.tolctc = 0.4 * f * init.esizmn;
-                c.tolrx = c.tolctc;
-                w.params.skin = c.tolctc;
-                for p in &mut w.pairs.props {
-                    p.k1 = crate::engine::params::k1_of(p.kn, init.bsizav, init.power2, f);
-                }
-                w.rebuild = true;
-                w.reset_energy_guard();
+                let (dt, rho_min) = w.set_timestep_fraction(f);
                 format!("FRAC = {f}, DT = {dt:e} s (ρmin = {rho_min})")
             }
             Chng::ContactProp {
@@ -168,10 +147,15 @@ impl Command for Chng {
                 ks,
                 tan_phi,
             } => {
-                let n = w.materials.len();
+                let n = w.materials().len();
                 let i = Session::index("CHNG", "material i", i.value, n)?;
                 let j = Session::index("CHNG", "material j", j.value, n)?;
-                w.set_contact_props(i.max(j), i.min(j), kn.value, ks.value, tan_phi.value);
+                let spec = crate::engine::ContactSpec {
+                    kn: kn.value,
+                    ks: ks.value,
+                    tan_phi: tan_phi.value,
+                };
+                w.set_contact_props(i.max(j), i.min(j), &spec)?;
                 format!(
                     "pair ({}, {}): kn {} ks {} tan φ {}; DT = {:e} s",
                     i.max(j),
@@ -184,7 +168,7 @@ impl Command for Chng {
             }
             Chng::Tolerance(f) => {
                 w.scale_tolerance(f.value);
-                format!("TOLCTC = {:e} m", w.params.consts.tolctc)
+                format!("TOLCTC = {:e} m", w.params().consts.tolctc)
             }
             Chng::Ctdgrt(v) => {
                 w.set_contact_damping(v.value);
@@ -209,24 +193,17 @@ impl Command for Chng {
                 n2,
                 m,
             } => {
-                let nm = w.materials.len();
+                let nm = w.materials().len();
                 let m = Session::index("CHNG", "material m", m.value, nm)?;
                 let what = if *boundary { "boundary" } else { "block" };
                 let n = if *boundary {
-                    w.planes.len()
+                    w.planes().len()
                 } else {
-                    w.blocks.len()
+                    w.blocks().len()
                 };
                 let a = Session::index("CHNG", what, n1.value, n)?;
                 let b = Session::index("CHNG", what, n2.value, n)?;
-                for k in a..=b {
-                    if *boundary {
-                        w.planes[k].material = m;
-                    } else {
-                        w.blocks[k].material = m;
-                    }
-                }
-                w.rebuild = true;
+                w.set_material(*boundary, a, b, m)?;
                 format!("{what}s {a}..{b} get material {m}")
             }
             Chng::Ignored(word) => format!(

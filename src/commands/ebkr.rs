@@ -37,7 +37,7 @@ impl Command for Ebkr {
         let inside =
             |p: &crate::geom::Vec3| (0..3).all(|k| p[k] >= b6[2 * k] && p[k] <= b6[2 * k + 1]);
         let doomed: Vec<usize> = w
-            .blocks
+            .blocks()
             .iter()
             .enumerate()
             .filter(|(_, b)| b.alive && b.master.is_none())

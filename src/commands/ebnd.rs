@@ -31,7 +31,7 @@ impl Command for Ebnd {
         let w = s.world("EBND")?;
         let mut done = Vec::new();
         for v in &self.indices {
-            let k = Session::index("EBND", "boundary", v.value, w.planes.len())?;
+            let k = Session::index("EBND", "boundary", v.value, w.planes().len())?;
             w.remove_plane(k);
             done.push(k.to_string());
         }

@@ -92,7 +92,7 @@ impl Command for Ehbk {
         let h = self.height.value;
         let w = s.world("EHBK")?;
         let doomed: Vec<usize> = w
-            .blocks
+            .blocks()
             .iter()
             .enumerate()
             .filter(|(_, b)| b.alive && b.master.is_none())

@@ -297,7 +297,7 @@ impl Command for Genb {
                 }
             }
         }
-        if s.world("GENB")?.params.two_d {
+        if s.world("GENB")?.params().two_d {
             // facts §4.8: the centroid's y is 1; corners of the first half at y = −0.01, the
             // rest at +0.01 (after the rotation, which is folded into the corners).
             for sp in &mut specs {
@@ -310,7 +310,7 @@ impl Command for Genb {
                 sp.position.y = 1.0;
             }
         }
-        let first = s.world("GENB")?.blocks.len();
+        let first = s.world("GENB")?.blocks().len();
         if let Genb::File { blocks } = self {
             for (k, b) in blocks.iter().enumerate() {
                 if let Ok(m) = usize::try_from(b.nind.value) {
@@ -323,12 +323,12 @@ impl Command for Genb {
             w.add_block(spec)?;
         }
         let weight: f64 = w
-            .blocks
+            .blocks()
             .iter()
             .filter(|b| b.alive && !b.fixed)
             .map(|b| -b.const_force.z)
             .sum();
-        let last = w.blocks.len();
+        let last = w.blocks().len();
         s.log(
             "GENB",
             &format!(

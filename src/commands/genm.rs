@@ -305,7 +305,7 @@ impl Command for Genm {
                     )?;
                     let p = &lib.masters[proto];
                     let material =
-                        Session::index("GENM", "material", m.mattype.value, w.materials.len())?;
+                        Session::index("GENM", "material", m.mattype.value, w.materials().len())?;
                     let [cx, cy, cz] = v3(&m.centroid);
                     let [rx, ry, rz] = v3(&m.rotation);
                     let slaves = p
@@ -338,7 +338,7 @@ impl Command for Genm {
             Genm::File(body) => {
                 let nind = s.state.nind.clone();
                 let w = s.world.as_mut().expect("checked above");
-                let ncs: Vec<usize> = w.blocks.iter().map(|b| b.shape.corners.len()).collect();
+                let ncs: Vec<usize> = w.blocks().iter().map(|b| b.shape.corners.len()).collect();
                 let nc_of = |i: i64| usize::try_from(i).ok().and_then(|i| ncs.get(i).copied());
                 let masters = body
                     .resolve(&nc_of)
@@ -347,8 +347,12 @@ impl Command for Genm {
                     let idx = w.master_count();
                     let mut blocks = Vec::new();
                     for sl in &m.slaves {
-                        let b =
-                            Session::index("GENM", "slave block", sl.block.value, w.blocks.len())?;
+                        let b = Session::index(
+                            "GENM",
+                            "slave block",
+                            sl.block.value,
+                            w.blocks().len(),
+                        )?;
                         let want = nind.iter().find(|(i, _)| *i == b).map(|(_, n)| *n);
                         if want != Some(idx) {
                             return Err(RunError::cmd(
@@ -362,7 +366,7 @@ impl Command for Genm {
                         blocks.push(b);
                     }
                     let material =
-                        Session::index("GENM", "material", m.mattype.value, w.materials.len())?;
+                        Session::index("GENM", "material", m.mattype.value, w.materials().len())?;
                     let spec = MasterSpec {
                         mtype: m.mtype.value,
                         material,

@@ -27,6 +27,28 @@ pub struct ContactProp {
     pub tan_phi: Spanned<f64>,
 }
 
+/// The engine's form of the material records.
+pub fn material_specs(mats: &[Material]) -> Vec<crate::engine::MaterialSpec> {
+    mats.iter()
+        .map(|m| crate::engine::MaterialSpec {
+            e: m.e.value,
+            nu: m.nu.value,
+            unit_weight: m.gamma.value,
+        })
+        .collect()
+}
+
+/// The engine's form of the contact-table records.
+pub fn contact_specs(cs: &[ContactProp]) -> Vec<crate::engine::ContactSpec> {
+    cs.iter()
+        .map(|c| crate::engine::ContactSpec {
+            kn: c.kn.value,
+            ks: c.ks.value,
+            tan_phi: c.tan_phi.value,
+        })
+        .collect()
+}
+
 /// A gradation point `size cumfrac`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct GradPoint {
@@ -257,43 +279,32 @@ impl Command for Init {
             ],
             bsize: self.bsize.value,
         };
-        let mats: Vec<(f64, f64, f64)> = self
-            .materials
-            .iter()
-            .map(|m| (m.e.value, m.nu.value, m.gamma.value))
-            .collect();
-        let pairs: Vec<(f64, f64, f64)> = self
-            .contacts
-            .iter()
-            .map(|c| (c.kn.value, c.ks.value, c.tan_phi.value))
-            .collect();
-        let mut w = World::new(init, &mats, &pairs)?;
-        if let Some(m) = s.state.cp_method {
-            w.params.cp_method = m;
-        }
-        if s.state.two_d {
-            w.params.two_d = true;
-        }
+        let mats = material_specs(&self.materials);
+        let mut w = World::new(init, &mats, &contact_specs(&self.contacts))?;
+        w.set_model_choices(s.state.cp_method, s.state.two_d);
         s.state.gradation = self
             .gradation
             .iter()
             .map(|p| (p.size.value, p.cumfrac.value))
             .collect();
         s.state.origin.clear();
-        let k = &w.params.consts;
+        let k = &w.params().consts;
         let effect = format!(
             "{} materials, DT = {:e} s, TOLCTC = {:e} m, grid {}x{}x{} cells of {} m",
             mats.len(),
             k.dt,
             k.tolctc,
-            w.params.init.cells[0],
-            w.params.init.cells[1],
-            w.params.init.cells[2],
-            w.params.init.bsize
+            w.params().init.cells[0],
+            w.params().init.cells[1],
+            w.params().init.cells[2],
+            w.params().init.bsize
         );
         let echo = format!(
             "DT CTDGRT GLDGRT FRAC\n{:.6} {:.6} {:.6} {:.6}",
-            k.dt, w.params.init.ctdgrt, w.params.init.gldgrt, w.params.init.frac
+            k.dt,
+            w.params().init.ctdgrt,
+            w.params().init.gldgrt,
+            w.params().init.frac
         );
         s.world = Some(w);
         if let Some(o) = &mut s.outputs {

@@ -88,7 +88,7 @@ impl Command for Mblk {
                         ));
                     }
                     let w = s.world("MBLK")?;
-                    let i = Session::index("MBLK", "block", block.value, w.blocks.len())?;
+                    let i = Session::index("MBLK", "block", block.value, w.blocks().len())?;
                     w.delete_block(i);
                     deleted.push(i.to_string());
                 }

@@ -56,8 +56,8 @@ impl Command for Mbnd {
         let dt = w.dt();
         let mut moved = Vec::new();
         for m in &self.moves {
-            let k = Session::index("MBND", "boundary", m.boundary.value, w.planes.len())?;
-            w.planes[k].bcs = super::abnd::plane_bcs(&m.bcs, dt);
+            let k = Session::index("MBND", "boundary", m.boundary.value, w.planes().len())?;
+            w.set_plane_bcs(k, super::abnd::plane_bcs("MBND", &m.bcs, dt)?)?;
             moved.push(format!("{k} ({} BCs)", m.bcs.len()));
         }
         s.log(

@@ -28,7 +28,7 @@ impl Command for Otsc {
     /// From now on each print event writes the block's contacts to the file (in OUT; facts §2
     /// OTSC).
     fn apply(&self, s: &mut Session) -> Result<(), RunError> {
-        let n = s.world("OTSC")?.blocks.len();
+        let n = s.world("OTSC")?.blocks().len();
         let block = Session::index("OTSC", "block", self.block.value, n)?;
         let path = std::path::PathBuf::from(&self.file.value);
         std::fs::write(s.out().join(&path), "")?;

@@ -60,13 +60,7 @@ impl Command for Rrst {
         };
         w.refresh_derived();
         w.mark_restarted();
-        w.time = 0.0;
-        if let Some(m) = s.state.cp_method {
-            w.params.cp_method = m;
-        }
-        if s.state.two_d {
-            w.params.two_d = true;
-        }
+        w.set_model_choices(s.state.cp_method, s.state.two_d);
         s.state.gradation = p.state.gradation;
         s.state.origin = p.state.origin;
         let cnfg = s.state.capacity;
@@ -79,7 +73,7 @@ impl Command for Rrst {
             if cnfg.2 != default.2 { cnfg.2 } else { file.2 },
         );
         let weight: f64 = w
-            .blocks
+            .blocks()
             .iter()
             .filter(|b| b.alive && !b.fixed)
             .map(|b| -b.const_force.z)
@@ -88,7 +82,7 @@ impl Command for Rrst {
             "read {}: {} blocks, {} cycles so far, weight {weight:e} N",
             path.display(),
             w.block_count(),
-            w.total_cycles
+            w.total_cycles()
         );
         s.world = Some(w);
         if let Some(o) = &mut s.outputs {

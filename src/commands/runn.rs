@@ -72,7 +72,7 @@ impl Command for Runn {
             o.restart_rate(s.state.out_cycle);
         }
         s.force_means.reset();
-        let eliminated_before = s.world("RUNN")?.eliminations.len();
+        let eliminated_before = s.world("RUNN")?.eliminations().len();
         let bar = (s.progress == Progress::Bar).then(|| {
             let b = indicatif::ProgressBar::new(n);
             b.set_style(
@@ -143,16 +143,16 @@ impl Command for Runn {
         let w = s.world("RUNN")?;
         let mut effect = format!(
             "{n} cycles; {} cycles in all, {} blocks, {} contacts, kinetic energy {:e} J",
-            w.total_cycles,
+            w.total_cycles(),
             w.block_count(),
             w.contact_count(),
             w.kinetic_energy()
         );
         // Blocks that left the elimination limits (facts §4.2 step 7) during this RUNN.
-        if let Some(first) = w.eliminations.get(eliminated_before) {
+        if let Some(first) = w.eliminations().get(eliminated_before) {
             effect += &format!(
                 "; {} blocks eliminated outside the domain limits (the first, block {}, at cycle {}, position {:?})",
-                w.eliminations.len() - eliminated_before,
+                w.eliminations().len() - eliminated_before,
                 first.block,
                 first.cycle,
                 [first.position.x, first.position.y, first.position.z]

@@ -265,7 +265,7 @@ impl ForceMeans {
             self.sums.resize(n, Vec3::zeros());
         }
         for (i, s) in self.sums.iter_mut().enumerate() {
-            if w.masters[i].alive
+            if w.masters()[i].alive
                 && let Some((f, _)) = w.master_contact_force(i)
             {
                 *s += f;
@@ -373,10 +373,10 @@ impl Session {
     pub fn note_new_blocks(&mut self) {
         if let Some(w) = &self.world {
             let o = &mut self.state.origin;
-            if o.len() > w.blocks.len() {
-                o.truncate(w.blocks.len());
+            if o.len() > w.blocks().len() {
+                o.truncate(w.blocks().len());
             }
-            for b in &w.blocks[o.len()..] {
+            for b in &w.blocks()[o.len()..] {
                 o.push(b.position);
             }
         }
@@ -422,10 +422,10 @@ impl Session {
         let (blocks, planes, contacts, total, time, hash) = match &self.world {
             Some(w) => (
                 w.block_count(),
-                w.planes.iter().filter(|p| p.alive).count(),
+                w.plane_count(),
                 w.contact_count(),
-                w.total_cycles,
-                w.time,
+                w.total_cycles(),
+                w.time(),
                 w.state_hash_hex(),
             ),
             None => (0, 0, 0, 0, 0.0, String::new()),
@@ -477,7 +477,7 @@ impl Session {
             return Ok(());
         };
         let mut text = String::new();
-        for b in w.blocks.iter().filter(|b| b.alive) {
+        for b in w.live_blocks().map(|i| &w.blocks()[i]) {
             text.push_str(&format!(
                 "{},{},{}\n",
                 b.position.x, b.position.y, b.position.z
@@ -536,13 +536,12 @@ struct RestartPayloadRef<'a> {
 
 /// Fills `s` from the world: blocks, contacts, masters, planes.
 ///
-/// Per-point forces are reconstructed from the pair's law (facts §4.7): the spring force
-/// kn·d + K1·d^POWER2 at each penetrating point and the shear force shared equally (or by depth
-/// when slipped); the dashpot parts, which the engine does not keep per point, are left out.
+/// Per-point forces are the ones the engine's law applied (`ContactReport::point_forces`):
+/// spring and dashpot, the point's share of the shear, zero where the tension cut acted.
 pub fn snapshot_of(w: &World, origin: &[Vec3], s: &mut Snapshot) {
-    let init = &w.params.init;
+    let init = &w.params().init;
     s.dt = w.dt();
-    s.two_d = w.params.two_d;
+    s.two_d = w.params().two_d;
     s.domain_min = Vec3::zeros();
     s.domain_max = Vec3::new(
         init.cells[0] as f64 * init.bsize,
@@ -550,7 +549,7 @@ pub fn snapshot_of(w: &World, origin: &[Vec3], s: &mut Snapshot) {
         init.cells[2] as f64 * init.bsize,
     );
     s.blocks = w
-        .blocks
+        .blocks()
         .iter()
         .enumerate()
         .filter(|(_, b)| b.alive)
@@ -583,7 +582,7 @@ pub fn snapshot_of(w: &World, origin: &[Vec3], s: &mut Snapshot) {
         })
         .collect();
     let kind = |i: usize| {
-        if w.blocks[i].master.is_some() {
+        if w.blocks()[i].master.is_some() {
             BodyKind::Slave
         } else {
             BodyKind::Individual
@@ -592,35 +591,19 @@ pub fn snapshot_of(w: &World, origin: &[Vec3], s: &mut Snapshot) {
     s.contacts = w
         .contacts()
         .map(|c| {
-            let (b, b_kind, mat_b) = match c.b {
-                Other::Block(j) => (j as usize, kind(j as usize), w.blocks[j as usize].material),
-                Other::Plane(k) => (k as usize, BodyKind::Wall, w.planes[k as usize].material),
+            let (b, b_kind) = match c.b {
+                Other::Block(j) => (j as usize, kind(j as usize)),
+                Other::Plane(k) => (k as usize, BodyKind::Wall),
             };
-            let props = w.pairs.get(w.blocks[c.a].material, mat_b);
-            let depths: Vec<f64> = c.points.iter().map(|p| (-p.overlap).max(0.0)).collect();
-            let sum_d: f64 = depths.iter().sum();
-            let np = c.points.len().max(1) as f64;
             let points = c
                 .points
                 .iter()
-                .zip(&depths)
-                .map(|(p, &d)| {
-                    let fn_ = if d > 0.0 {
-                        props.kn * d + props.k1 * d.powf(init.power2)
-                    } else {
-                        0.0
-                    };
-                    let share = if c.slipped {
-                        if sum_d > 0.0 { d / sum_d } else { 0.0 }
-                    } else {
-                        1.0 / np
-                    };
-                    ContactPointView {
-                        point: p.position,
-                        overlap: p.overlap,
-                        normal_force: fn_,
-                        shear_force: c.shear * share,
-                    }
+                .zip(&c.point_forces)
+                .map(|(p, f)| ContactPointView {
+                    point: p.position,
+                    overlap: p.overlap,
+                    normal_force: f.normal,
+                    shear_force: f.shear,
                 })
                 .collect();
             ContactView {
@@ -659,7 +642,7 @@ pub fn snapshot_of(w: &World, origin: &[Vec3], s: &mut Snapshot) {
         })
         .collect();
     s.planes = w
-        .planes
+        .planes()
         .iter()
         .enumerate()
         .filter(|(_, p)| p.alive)
@@ -708,7 +691,7 @@ impl Session {
 
     /// Checks the CNFG block capacity before adding `n` block slots.
     pub fn check_block_capacity(&self, cmd: &'static str, n: usize) -> Result<(), RunError> {
-        let have = self.world.as_ref().map_or(0, |w| w.blocks.len());
+        let have = self.world.as_ref().map_or(0, |w| w.blocks().len());
         let cap = self.state.capacity.0;
         if have + n > cap {
             return Err(RunError::cmd(
@@ -731,20 +714,16 @@ impl Session {
         let Some(w) = &mut self.world else { return };
         let dt = w.dt();
         for l in &self.state.replace_loads {
-            if l.cycle == c
-                && let Some(b) = w.blocks.get_mut(l.block)
-            {
-                b.const_force = l.force;
+            if l.cycle == c {
+                w.set_constant_force(l.block, l.force);
             }
         }
         for h in &self.state.harmonic_loads {
-            if c >= h.cycle
-                && let Some(b) = w.blocks.get_mut(h.block)
-            {
+            if c >= h.cycle {
                 let t = (c - h.cycle) as f64 * dt;
                 let f =
                     h.f0 + h.amplitude * (1.0 - (2.0 * std::f64::consts::PI * h.freq * t).cos());
-                b.const_force = h.dir * f;
+                w.set_constant_force(h.block, h.dir * f);
             }
         }
     }

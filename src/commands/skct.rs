@@ -32,7 +32,7 @@ impl Command for Skct {
     /// Skips contacts between these material pairs, in either order (facts §2 SKCT).
     fn apply(&self, s: &mut Session) -> Result<(), RunError> {
         let w = s.world("SKCT")?;
-        let n = w.materials.len();
+        let n = w.materials().len();
         let mut pairs = Vec::new();
         for (a, b) in &self.pairs {
             pairs.push((

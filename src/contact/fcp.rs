@@ -4,8 +4,8 @@
 //! parallel to an edge of each, or to an edge and the other corner — keep the one with the
 //! largest gap, and repeat from its nearest corners up to 10 times.
 
-use super::pair::{DetectParams, FeatureKind, PairHistory, PlaneResult};
 use super::support::{PosedBlock, gap_along};
+use super::types::{DetectParams, FeatureKind, PairHistory, PlaneResult};
 use super::{CommonPlane, CpMethod};
 use crate::geom::Vec3;
 

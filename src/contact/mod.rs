@@ -11,11 +11,11 @@ pub mod pair;
 pub mod points;
 pub mod slm;
 pub mod support;
+pub mod types;
 
-pub use pair::{
-    ContactState, DetectParams, FeatureKind, PairHistory, PairOutcome, detect_pair, rough_update,
-};
+pub use pair::{detect_pair, rough_update};
 pub use support::PosedBlock;
+pub use types::{ContactState, DetectParams, FeatureKind, PairHistory, PairOutcome};
 
 pub mod grid;
 pub mod wall;

@@ -7,8 +7,8 @@
 //! point plus gap/2, so the deepest point has overlap = gap (negative = penetration).
 //! Fixed-size buffers only: no allocation.
 
-use super::pair::FeatureKind;
 use super::support::{PosedBlock, plane_basis};
+use super::types::FeatureKind;
 use super::{CommonPlane, ContactPoint, ContactPoints, MAX_CONTACT_POINTS};
 use crate::geom::Vec3;
 

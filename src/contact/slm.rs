@@ -3,8 +3,8 @@
 //! midpoint, normal to it. gap = 2 × (distance of B's point from the plane), negative for overlap.
 
 use super::gjk::{self, GjkOut};
-use super::pair::{DetectParams, FeatureKind, PairHistory, PlaneResult};
 use super::support::{PosedBlock, gap_along};
+use super::types::{DetectParams, FeatureKind, PairHistory, PlaneResult};
 use super::{CommonPlane, CpMethod, fcp};
 use crate::geom::Vec3;
 

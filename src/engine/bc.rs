@@ -7,7 +7,7 @@
 //! the whole body (`node` −1). Directions are used as given, not normalised (facts §2), except by
 //! the servo, which measures and moves along the unit direction.
 
-use super::guard::EngineError;
+use super::error::EngineError;
 use super::plane::{PlaneBc, PlaneMotionKind};
 use crate::geom::Vec3;
 use serde::{Deserialize, Serialize};
@@ -734,24 +734,6 @@ impl PlaneBc {
             kind,
             nsteps,
         })
-    }
-}
-
-impl super::world::World {
-    /// MBND: replaces plane `k`'s BCs (facts §2 MBND: the old BCs are replaced).
-    pub fn set_plane_bcs(&mut self, k: usize, bcs: Vec<PlaneBc>) -> Result<(), EngineError> {
-        let n = self.planes.len();
-        let p = self.planes.get_mut(k).ok_or_else(|| {
-            EngineError::Setup(format!("boundary {k} does not exist ({n} boundaries)"))
-        })?;
-        if !p.alive {
-            return Err(EngineError::Setup(format!(
-                "boundary {k} has been removed (EBND)"
-            )));
-        }
-        p.bcs = bcs;
-        self.energy.reset();
-        Ok(())
     }
 }
 

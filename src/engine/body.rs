@@ -182,12 +182,6 @@ impl Block {
         }
     }
 
-    /// Velocity of a material point at global position `p`.
-    #[inline]
-    pub fn point_velocity(&self, p: &Vec3) -> Vec3 {
-        self.velocity + self.angular_velocity.cross(&(p - self.position))
-    }
-
     /// Equivalent diameter (6V/π)^(1/3), the block's size for the overlap guard.
     pub fn size(&self) -> f64 {
         (6.0 * self.volume / std::f64::consts::PI).cbrt()
@@ -205,7 +199,8 @@ impl Block {
                     + self.moments.z * wb.z * wb.z)
     }
 
-    /// Angular momentum about the centroid (global).
+    /// Angular momentum about the centroid (global; test support).
+    #[cfg(any(test, feature = "testkit"))]
     pub fn angular_momentum(&self) -> Vec3 {
         let wb = self
             .orientation

@@ -3,7 +3,7 @@
 //! into the force and moments on both bodies. Detection and integration do not know which law
 //! runs, so later physics (other stiffness laws, breakage, wear) plugs in here.
 
-use super::params::PairProps;
+use super::params::{LawKind, PairProps};
 use crate::contact::ContactGeometry;
 use crate::geom::Vec3;
 use serde::{Deserialize, Serialize};
@@ -66,6 +66,24 @@ pub struct PairForce {
     pub active_points: u32,
 }
 
+/// The force the law applied at one contact point: A receives `shear − n·normal` there, B the
+/// opposite (n the common plane's normal, A towards B).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PointForce {
+    /// Normal force (spring and dashpot; 0 where the tension cut acted or the point does not
+    /// penetrate).
+    pub normal: f64,
+    /// Shear force on A (its share of the pair's shear plus the shear dashpot).
+    pub shear: Vec3,
+}
+
+impl PointForce {
+    /// The force on body A at the point.
+    pub fn on_a(&self, n: &Vec3) -> Vec3 {
+        self.shear - n * self.normal
+    }
+}
+
 /// A contact force law.
 pub trait ContactLaw {
     /// Computes the forces of one pair from its geometry and motion, updating its history.
@@ -78,17 +96,19 @@ pub trait ContactLaw {
         k: &LawConstants,
         hist: &mut ShearHistory,
     ) -> PairForce;
-}
 
-/// Which law the world uses (serialisable choice; each variant implements `ContactLaw`).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
-pub enum LawKind {
-    /// The original's law (facts §4.7): Fn = kn·d + K1·d^POWER2, capped dashpots. The default.
-    #[default]
-    Bloks3d,
-    /// The thesis's linear law (Eq. 2.8) with a plain linear dashpot Fd = AA3·vn (no cap) and
-    /// the same shear, cap, sharing and tension cut. A documented option.
-    Linear,
+    /// The per-point forces behind the last [`ContactLaw::pair_force`] of the pair, from the
+    /// same geometry and motion and the history it left (`hist`); they sum to its `force_a`
+    /// bit for bit. Outputs take per-point forces from here and nowhere else.
+    fn point_forces(
+        &self,
+        geom: &ContactGeometry,
+        a: &SideMotion,
+        b: &SideMotion,
+        props: &PairProps,
+        k: &LawConstants,
+        hist: &ShearHistory,
+    ) -> Vec<PointForce>;
 }
 
 impl ContactLaw for LawKind {
@@ -101,9 +121,38 @@ impl ContactLaw for LawKind {
         k: &LawConstants,
         hist: &mut ShearHistory,
     ) -> PairForce {
+        common_plane_law(geom, a, b, props, k, hist, self.variant())
+    }
+
+    fn point_forces(
+        &self,
+        geom: &ContactGeometry,
+        a: &SideMotion,
+        b: &SideMotion,
+        props: &PairProps,
+        k: &LawConstants,
+        hist: &ShearHistory,
+    ) -> Vec<PointForce> {
+        let variant = self.variant();
+        let dsum: f64 = geom
+            .points
+            .iter()
+            .map(|p| -p.overlap)
+            .filter(|&d| d > 0.0)
+            .sum();
+        let mut out = vec![PointForce::default(); geom.points.len()];
+        if dsum > 0.0 {
+            per_point(geom, a, b, props, k, hist, dsum, variant, |i, f| out[i] = f);
+        }
+        out
+    }
+}
+
+impl LawKind {
+    fn variant(&self) -> Variant {
         match self {
-            LawKind::Bloks3d => common_plane_law(geom, a, b, props, k, hist, Variant::Bloks3d),
-            LawKind::Linear => common_plane_law(geom, a, b, props, k, hist, Variant::Linear),
+            LawKind::Bloks3d => Variant::Bloks3d,
+            LawKind::Linear => Variant::Linear,
         }
     }
 }
@@ -135,7 +184,6 @@ fn common_plane_law(
 ) -> PairForce {
     let n = geom.plane.normal;
     let mut out = PairForce::default();
-    let npts = geom.points.len();
     // Normal springs and the weighted mean point.
     let mut fns = 0.0;
     let mut dsum = 0.0;
@@ -180,11 +228,42 @@ fn common_plane_law(
         hist.slipped = true;
     }
     hist.shear = fs;
-    // Per point.
     let mut fa = Vec3::zeros();
     let mut ma = Vec3::zeros();
     let mut mb = Vec3::zeros();
-    for p in &geom.points {
+    per_point(geom, a, b, props, k, hist, dsum, variant, |i, pf| {
+        let p = &geom.points[i];
+        let f = pf.on_a(&n);
+        fa += f;
+        ma += (p.position - a.centre).cross(&f);
+        mb -= (p.position - b.centre).cross(&f);
+    });
+    out.force_a = fa;
+    out.moment_a = ma;
+    out.moment_b = mb;
+    out
+}
+
+/// Steps 3–5 of [`common_plane_law`] for each penetrating point: its share of the pair's shear
+/// `hist.shear`, the dashpots, the tension cut. Calls `sink(index, force)` for every point that
+/// carries a force, in point order. `dsum` is Σd over the penetrating points.
+#[allow(clippy::too_many_arguments)]
+#[inline]
+fn per_point(
+    geom: &ContactGeometry,
+    a: &SideMotion,
+    b: &SideMotion,
+    props: &PairProps,
+    k: &LawConstants,
+    hist: &ShearHistory,
+    dsum: f64,
+    variant: Variant,
+    mut sink: impl FnMut(usize, PointForce),
+) {
+    let n = geom.plane.normal;
+    let npts = geom.points.len();
+    let fs = hist.shear;
+    for (i, p) in geom.points.iter().enumerate() {
         let d = -p.overlap;
         if d <= 0.0 {
             continue;
@@ -216,15 +295,14 @@ fn common_plane_law(
         if fn_i <= 0.0 {
             continue;
         }
-        let f = fs_i - n * fn_i;
-        fa += f;
-        ma += (p.position - a.centre).cross(&f);
-        mb -= (p.position - b.centre).cross(&f);
+        sink(
+            i,
+            PointForce {
+                normal: fn_i,
+                shear: fs_i,
+            },
+        );
     }
-    out.force_a = fa;
-    out.moment_a = ma;
-    out.moment_b = mb;
-    out
 }
 
 /// Normal spring force at one point: kn·d + K1·d^POWER2 (original) or kn·d (Eq. 2.8).
@@ -329,5 +407,50 @@ mod tests {
         assert!(!h.slipped);
         assert!((h.shear.x - 5e5 * 0.01 * 1e-3).abs() < 1e-12);
         assert!((f.force_a.x - 5.0).abs() < 1e-12);
+    }
+
+    /// Issue 12 point 3: the per-point forces outputs read come from the law itself, so they sum
+    /// to the force the engine applied, bit for bit, for every law — with dashpots acting
+    /// (capped and uncapped), a slipping and a sticking pair, and a point out of contact.
+    #[test]
+    fn point_forces_sum_to_the_pair_force_for_every_law() {
+        let k = LawConstants {
+            dt: 1e-4,
+            aa3: 3e3,
+            aa4: 2e3,
+            power2: 1.5,
+        };
+        let a = SideMotion {
+            centre: Vec3::new(0.2, -0.1, 1.0),
+            velocity: Vec3::new(0.3, -0.2, -0.05),
+            angular_velocity: Vec3::new(0.5, 1.0, -2.0),
+        };
+        let b = SideMotion {
+            centre: Vec3::new(-0.1, 0.2, -1.0),
+            velocity: Vec3::new(-0.1, 0.4, 0.02),
+            angular_velocity: Vec3::new(-1.5, 0.2, 0.7),
+        };
+        for law in [LawKind::Bloks3d, LawKind::Linear] {
+            for start in [Vec3::zeros(), Vec3::new(1e9, -3e8, 0.0)] {
+                let g = geom(&[-1e-3, -4e-3, 2e-3, -2.5e-3]);
+                let mut h = ShearHistory {
+                    shear: start,
+                    slipped: false,
+                };
+                let f = law.pair_force(&g, &a, &b, &P, &k, &mut h);
+                let pts = law.point_forces(&g, &a, &b, &P, &k, &h);
+                assert_eq!(pts.len(), g.points.len());
+                assert_eq!(pts[2], PointForce::default(), "no penetration, no force");
+                let n = g.plane.normal;
+                let mut sum = Vec3::zeros();
+                for p in &pts {
+                    if p.normal > 0.0 {
+                        sum += p.on_a(&n);
+                    }
+                }
+                assert_eq!(sum, f.force_a, "{law:?}, slipped {}", h.slipped);
+                assert!(f.force_a.norm() > 0.0);
+            }
+        }
     }
 }

@@ -19,30 +19,13 @@
 //! BC's own step clock; deformable masters (mtype −1) are refused.
 
 use super::bc::{BcLaw, BcTarget, MasterBc};
+pub use super::bodies::MasterLoading;
 use super::body::Other;
-use super::guard::EngineError;
+use super::error::EngineError;
 use super::master::{Master, MasterControl};
 use super::world::{BlockSpec, World};
-use crate::geom::{Mat3, Vec3};
+use crate::geom::Vec3;
 use nalgebra::UnitQuaternion;
-use serde::{Deserialize, Serialize};
-
-/// What GENM records about a master beyond its rigid body, and its BCs (with their state).
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
-pub struct MasterLoading {
-    /// Number of master nodes (GENM `nnode`; recorded, rigid masters do not use it).
-    pub nnode: usize,
-    /// Per slave, its corners' destination entries (master node numbers), as read.
-    pub destinations: Vec<Vec<i64>>,
-    /// Centroid when the master was made (displacement reference).
-    pub origin: Vec3,
-    /// Boundary conditions, applied in order.
-    pub bcs: Vec<MasterBc>,
-    /// Scratch: summed tangent normal stiffness of the slaves' contact points this cycle (the
-    /// servo's automatic gain); derived each cycle, not state.
-    #[serde(skip)]
-    pub stiffness: f64,
-}
 
 /// GENM's per-master numbers: `mtype` (1 rigid; −1 deformable, refused), material, nnode,
 /// destinations, and the BC list.
@@ -137,14 +120,14 @@ impl World {
             MasterSlaves::Existing(v) => v.len(),
         };
         check_spec(&spec, n)?;
-        if spec.material >= self.materials.len() {
+        if spec.material >= self.model.materials.len() {
             return Err(EngineError::Setup(format!(
                 "master material {} does not exist ({} materials)",
                 spec.material,
-                self.materials.len()
+                self.model.materials.len()
             )));
         }
-        let first = self.blocks.len();
+        let first = self.bodies.blocks.len();
         let idx = match slaves {
             MasterSlaves::Existing(v) => {
                 for (k, i) in v.iter().enumerate() {
@@ -162,7 +145,7 @@ impl World {
                     match self.add_block(s) {
                         Ok(i) => v.push(i),
                         Err(e) => {
-                            self.blocks.truncate(first);
+                            self.bodies.blocks.truncate(first);
                             return Err(e);
                         }
                     }
@@ -173,15 +156,15 @@ impl World {
         let m = match self.add_master_of_blocks(idx, spec.material) {
             Ok(m) => m,
             Err(e) => {
-                self.blocks.truncate(first);
+                self.bodies.blocks.truncate(first);
                 return Err(e);
             }
         };
         self.sync_loading();
-        self.master_bcs[m] = MasterLoading {
+        self.bodies.master_bcs[m] = MasterLoading {
             nnode: spec.nnode,
             destinations: spec.destinations,
-            origin: self.masters[m].position,
+            origin: self.bodies.masters[m].position,
             bcs: spec.bcs,
             stiffness: 0.0,
         };
@@ -208,14 +191,14 @@ impl World {
 
     /// The masters (slots; deleted ones stay with `alive = false`).
     pub fn masters(&self) -> &[Master] {
-        &self.masters
+        &self.bodies.masters
     }
 
     /// Gives every master a loading record (masters made by `add_master` have no BCs).
     fn sync_loading(&mut self) {
-        while self.master_bcs.len() < self.masters.len() {
-            let origin = self.masters[self.master_bcs.len()].position;
-            self.master_bcs.push(MasterLoading {
+        while self.bodies.master_bcs.len() < self.bodies.masters.len() {
+            let origin = self.bodies.masters[self.bodies.master_bcs.len()].position;
+            self.bodies.master_bcs.push(MasterLoading {
                 origin,
                 ..Default::default()
             });
@@ -223,14 +206,14 @@ impl World {
     }
 
     fn loading_mut(&mut self, m: usize) -> Result<&mut MasterLoading, EngineError> {
-        if m >= self.masters.len() {
+        if m >= self.bodies.masters.len() {
             return Err(EngineError::Setup(format!(
                 "master {m} does not exist ({} masters)",
-                self.masters.len()
+                self.bodies.masters.len()
             )));
         }
         self.sync_loading();
-        Ok(&mut self.master_bcs[m])
+        Ok(&mut self.bodies.master_bcs[m])
     }
 
     /// MBLK / CMBC: replaces a master's BCs (their step clocks start now).
@@ -241,69 +224,38 @@ impl World {
         Ok(())
     }
 
-    /// Appends BCs to a master's list.
-    pub fn add_master_bcs(&mut self, m: usize, bcs: Vec<MasterBc>) -> Result<(), EngineError> {
-        check_bcs(&bcs)?;
-        self.loading_mut(m)?.bcs.extend(bcs);
-        self.energy.reset();
-        Ok(())
-    }
-
-    /// Master `m`'s BCs (empty when it has none).
-    pub fn master_bc_list(&self, m: usize) -> &[MasterBc] {
-        self.master_bcs.get(m).map_or(&[], |l| &l.bcs)
-    }
-
     /// Number of masters.
     pub fn master_count(&self) -> usize {
-        self.masters.len()
+        self.bodies.masters.len()
     }
 
     /// Master `m`, if it exists.
     pub fn master(&self, m: usize) -> Option<&Master> {
-        self.masters.get(m)
-    }
-
-    /// Centroid of master `m`.
-    pub fn master_centroid(&self, m: usize) -> Option<Vec3> {
-        self.masters.get(m).map(|x| x.position)
+        self.bodies.masters.get(m)
     }
 
     /// Displacement of master `m`'s centroid since it was made.
     pub fn master_displacement(&self, m: usize) -> Option<Vec3> {
-        let ms = self.masters.get(m)?;
-        let origin = self.master_bcs.get(m).map_or(ms.position, |l| l.origin);
+        let ms = self.bodies.masters.get(m)?;
+        let origin = self
+            .bodies
+            .master_bcs
+            .get(m)
+            .map_or(ms.position, |l| l.origin);
         Some(ms.position - origin)
-    }
-
-    /// Velocity of master `m`.
-    pub fn master_velocity(&self, m: usize) -> Option<Vec3> {
-        self.masters.get(m).map(|x| x.velocity)
-    }
-
-    /// Angular velocity of master `m`.
-    pub fn master_angular_velocity(&self, m: usize) -> Option<Vec3> {
-        self.masters.get(m).map(|x| x.angular_velocity)
-    }
-
-    /// Inertia tensor of master `m` about its centroid, global axes.
-    pub fn master_inertia(&self, m: usize) -> Option<Mat3> {
-        let ms = self.masters.get(m)?;
-        let r = ms.orientation.to_rotation_matrix();
-        Some(r.matrix() * Mat3::from_diagonal(&ms.moments) * r.matrix().transpose())
     }
 
     /// Resultant force (on the master) and moment about the master centroid of its slaves'
     /// contacts in the last cycle (summed in slave order).
     pub fn master_contact_force(&self, m: usize) -> Option<(Vec3, Vec3)> {
-        let ms = self.masters.get(m)?;
-        Some(self.slave_contacts(ms))
+        let ms = self.bodies.masters.get(m)?;
+        Some(self.bodies.slave_contacts(ms))
     }
 
     /// Everything an output line needs about master `m`.
     pub fn master_report(&self, m: usize) -> Option<MasterReport> {
-        let ms = self.masters.get(m)?;
-        let (f, t) = self.slave_contacts(ms);
+        let ms = self.bodies.masters.get(m)?;
+        let (f, t) = self.bodies.slave_contacts(ms);
         Some(MasterReport {
             centroid: ms.position,
             displacement: self.master_displacement(m)?,
@@ -314,40 +266,24 @@ impl World {
         })
     }
 
-    /// Σ contact force on the slaves and its moment about the master centroid, from the forces
-    /// accumulated in the last cycle (before the next step moves them into the master).
-    fn slave_contacts(&self, ms: &Master) -> (Vec3, Vec3) {
-        let mut f = Vec3::zeros();
-        let mut t = Vec3::zeros();
-        for &i in &ms.slaves {
-            let b = &self.blocks[i];
-            if !b.alive {
-                continue;
-            }
-            f += b.contact_force;
-            t += b.contact_moment + (b.position - ms.position).cross(&b.contact_force);
-        }
-        (f, t)
-    }
-
     /// Sets each master's control (imposed velocities) and BC force for this cycle from its
     /// BCs (facts §4.4), advancing the BC clocks. Called at the start of step 3, before the
     /// masters move; masters without BCs keep the control they have.
     pub(crate) fn apply_master_bcs(&mut self) {
-        if self.master_bcs.is_empty() {
+        if self.bodies.master_bcs.is_empty() {
             return;
         }
         self.sync_loading();
-        let dt = self.params.consts.dt;
+        let dt = self.model.params.consts.dt;
         self.master_stiffness();
-        for mi in 0..self.masters.len() {
-            if !self.masters[mi].alive || self.master_bcs[mi].bcs.is_empty() {
+        for mi in 0..self.bodies.masters.len() {
+            if !self.bodies.masters[mi].alive || self.bodies.master_bcs[mi].bcs.is_empty() {
                 continue;
             }
-            let (fc, _) = self.slave_contacts(&self.masters[mi]);
-            let weight = self.params.init.gravity * self.masters[mi].mass;
-            let stiffness = self.master_bcs[mi].stiffness;
-            let bcs = &mut self.master_bcs[mi].bcs;
+            let (fc, _) = self.bodies.slave_contacts(&self.bodies.masters[mi]);
+            let weight = self.model.params.init.gravity * self.bodies.masters[mi].mass;
+            let stiffness = self.bodies.master_bcs[mi].stiffness;
+            let bcs = &mut self.bodies.master_bcs[mi].bcs;
             let whole = bcs.iter().any(|b| b.is_whole_body_motion());
             let mut dx = Vec3::zeros();
             let mut dtheta = Vec3::zeros();
@@ -436,7 +372,7 @@ impl World {
                 }
                 advance_clock(bc);
             }
-            let ms = &mut self.masters[mi];
+            let ms = &mut self.bodies.masters[mi];
             if whole {
                 ms.control = MasterControl {
                     translation: [Some(dx.x / dt), Some(dx.y / dt), Some(dx.z / dt)],
@@ -462,8 +398,9 @@ impl World {
     /// Work of the BC forces over the step on masters that are not driven (a driven master is
     /// an outside agent: its work is counted through its contacts in world.rs).
     pub(crate) fn master_force_work(&self) -> f64 {
-        let dt = self.params.consts.dt;
-        self.masters
+        let dt = self.model.params.consts.dt;
+        self.bodies
+            .masters
             .iter()
             .filter(|m| m.alive && m.control.translation.iter().all(|t| t.is_none()))
             .map(|m| m.bc_force.dot(&m.velocity) * dt)
@@ -473,35 +410,35 @@ impl World {
     /// Summed tangent normal stiffness of the active contact points of each master's slaves
     /// (the servo's automatic gain): kn, plus K1·POWER2·d^(POWER2−1) with the original's law.
     fn master_stiffness(&mut self) {
-        let any_auto = self.master_bcs.iter().any(|m| {
+        let any_auto = self.bodies.master_bcs.iter().any(|m| {
             m.bcs
                 .iter()
                 .any(|b| matches!(b.law, BcLaw::Servo { gain, .. } if gain <= 0.0))
         });
-        for l in &mut self.master_bcs {
+        for l in &mut self.bodies.master_bcs {
             l.stiffness = 0.0;
         }
         if !any_auto {
             return;
         }
-        let nonlinear = self.params.law == super::law::LawKind::Bloks3d;
-        let p2 = self.params.init.power2;
-        for s in &self.slots {
+        let nonlinear = self.model.params.law == super::params::LawKind::Bloks3d;
+        let p2 = self.model.params.init.power2;
+        for s in &self.contacts.slots {
             if s.force.active_points == 0 {
                 continue;
             }
-            let a = &self.blocks[s.a as usize];
+            let a = &self.bodies.blocks[s.a as usize];
             let (mb, mat_b) = match s.b {
                 Other::Block(j) => {
-                    let b = &self.blocks[j as usize];
+                    let b = &self.bodies.blocks[j as usize];
                     (b.master, b.material)
                 }
-                Other::Plane(p) => (None, self.planes[p as usize].material),
+                Other::Plane(p) => (None, self.bodies.planes[p as usize].material),
             };
             if a.master.is_none() && mb.is_none() {
                 continue;
             }
-            let pp = self.pairs.get(a.material, mat_b);
+            let pp = self.model.pairs.get(a.material, mat_b);
             let mut kn = 0.0;
             for pt in &s.geom.points {
                 let d = -pt.overlap;
@@ -513,7 +450,7 @@ impl World {
                 }
             }
             for m in [a.master, mb].into_iter().flatten() {
-                self.master_bcs[m].stiffness += kn;
+                self.bodies.master_bcs[m].stiffness += kn;
             }
         }
     }

@@ -1,8 +1,87 @@
 //! INIT's numbers, the constants the original derives from them (facts §4.1), materials and the
 //! pair table.
 
+use crate::contact::CpMethod;
 use crate::geom::Vec3;
 use serde::{Deserialize, Serialize};
+
+/// Engine settings: INIT's numbers, the derived constants, and the model choices.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Params {
+    /// INIT's numbers (POWER2 and damping ratios updated by CHNG).
+    pub init: InitParams,
+    /// Derived constants (DT, AA1–AA4, TOLCTC, ...).
+    pub consts: Constants,
+    /// The contact force law.
+    pub law: LawKind,
+    /// Common-plane method (CNFG CP_METHOD).
+    pub cp_method: CpMethod,
+    /// Verlet skin of the neighbour lists (default TOLCTC: the original's re-detection rhythm,
+    /// a cell being re-detected after TOLCTC/2 of motion).
+    pub skin: f64,
+    /// Use the original's rough update between full checks (facts §4.5); `false` runs a full,
+    /// warm-started check of every candidate pair every cycle.
+    pub rough_update: bool,
+    /// CNFG PROBLEMDIMENSION 2D: blocks move in the x–z plane and turn about y only (the
+    /// corner placement of facts §4.8 is the generator's business).
+    pub two_d: bool,
+    /// Run guards.
+    pub guard: GuardParams,
+}
+
+/// Guard settings.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct GuardParams {
+    /// Largest allowed penetration as a fraction of the smaller block's equivalent diameter.
+    pub max_overlap_fraction: f64,
+    /// Energy guard: the run stops when energy − reference − work exceeds this many times the
+    /// energy scale (Σ m·|g|·BSIZAV + reference kinetic and elastic energy + |work|).
+    pub energy_factor: f64,
+    /// Whether the energy guard runs.
+    pub energy_guard: bool,
+}
+
+impl Default for GuardParams {
+    fn default() -> Self {
+        GuardParams {
+            max_overlap_fraction: 0.25,
+            energy_factor: 1.0,
+            energy_guard: true,
+        }
+    }
+}
+
+/// Which law the world uses (serialisable choice; each variant implements `ContactLaw`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum LawKind {
+    /// The original's law (facts §4.7): Fn = kn·d + K1·d^POWER2, capped dashpots. The default.
+    #[default]
+    Bloks3d,
+    /// The thesis's linear law (Eq. 2.8) with a plain linear dashpot Fd = AA3·vn (no cap) and
+    /// the same shear, cap, sharing and tension cut. A documented option.
+    Linear,
+}
+
+/// The model's constants: settings, materials and the pair table (what INIT, AMAT and CHNG set).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Model {
+    /// Settings and derived constants.
+    pub params: Params,
+    /// Materials by index.
+    pub materials: Vec<Material>,
+    /// Contact properties per material pair.
+    pub pairs: PairTable,
+}
+
+impl Model {
+    /// The smallest material density (CHNG's ρmin, facts §2 CHNG).
+    pub fn min_density(&self) -> f64 {
+        self.materials
+            .iter()
+            .map(|m| m.density)
+            .fold(f64::INFINITY, f64::min)
+    }
+}
 
 /// What INIT gives the engine (facts §2 INIT, records 4, 5, 7 and 8).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -82,6 +161,77 @@ pub fn k1_of(kn: f64, bsizav: f64, power2: f64, frac: f64) -> f64 {
     2.0 * kn * (0.1 * bsizav).powf(1.0 - power2) * (0.05 / frac)
 }
 
+/// A material as a deck gives it (INIT record 2, AMAT): E, ν and the unit weight γ (N/m³).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MaterialSpec {
+    /// Young's modulus.
+    pub e: f64,
+    /// Poisson's ratio.
+    pub nu: f64,
+    /// Unit weight γ (N/m³).
+    pub unit_weight: f64,
+}
+
+impl MaterialSpec {
+    /// A material from E, ν and the unit weight γ (N/m³).
+    pub const fn new(e: f64, nu: f64, unit_weight: f64) -> MaterialSpec {
+        MaterialSpec { e, nu, unit_weight }
+    }
+}
+
+impl ContactSpec {
+    /// Contact properties from kn, ks and tan φ.
+    pub const fn new(kn: f64, ks: f64, tan_phi: f64) -> ContactSpec {
+        ContactSpec { kn, ks, tan_phi }
+    }
+}
+
+impl Material {
+    /// The material of `spec` under gravity of magnitude `g`: ρ = γ/|g|.
+    pub fn from_spec(spec: &MaterialSpec, g: f64) -> Material {
+        Material {
+            e: spec.e,
+            nu: spec.nu,
+            density: spec.unit_weight / g,
+        }
+    }
+}
+
+/// Contact properties as a deck gives them (INIT record 3, AMAT, CHNG CONTACTPROP).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ContactSpec {
+    /// Normal stiffness kn.
+    pub kn: f64,
+    /// Shear stiffness ks.
+    pub ks: f64,
+    /// tan φ.
+    pub tan_phi: f64,
+}
+
+impl PairProps {
+    /// The pair's properties with K1 derived from INIT's BSIZAV, POWER2 and FRAC (facts §4.1):
+    /// the one place K1 is computed.
+    pub fn new(spec: &ContactSpec, init: &InitParams) -> PairProps {
+        PairProps {
+            kn: spec.kn,
+            ks: spec.ks,
+            tan_phi: spec.tan_phi,
+            k1: k1_of(spec.kn, init.bsizav, init.power2, init.frac),
+        }
+    }
+}
+
+/// The time step DT = FRAC·2·√(ρ·BSIZMN³/kn) (facts §4.1: INIT with ρ0; CHNG TIMESTEP with the
+/// smallest density).
+pub fn time_step(frac: f64, rho: f64, bsizmn: f64, kn: f64) -> f64 {
+    frac * 2.0 * (rho * bsizmn.powi(3) / kn).sqrt()
+}
+
+/// The contact tolerance TOLCTC = 0.4·FRAC·ESIZMN (facts §4.1).
+pub fn contact_tolerance(frac: f64, esizmn: f64) -> f64 {
+    0.4 * frac * esizmn
+}
+
 /// Constants derived from INIT (facts §4.1); CHNG changes some of them.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Constants {
@@ -113,10 +263,10 @@ impl Constants {
     /// Derives the constants from INIT and the material/pair tables (facts §4.1): kn00, ks00
     /// are pair (0,0), ρ0 is material 0's density.
     pub fn derive(init: &InitParams, rho0: f64, kn00: f64, ks00: f64) -> Self {
-        let dt = init.frac * 2.0 * (rho0 * init.bsizmn.powi(3) / kn00).sqrt();
+        let dt = time_step(init.frac, rho0, init.bsizmn, kn00);
         let (aa1, aa2) = global_damping(init, rho0, kn00, dt);
         let (aa3, aa4) = contact_damping(init, rho0, kn00, ks00);
-        let tolctc = 0.4 * init.frac * init.esizmn;
+        let tolctc = contact_tolerance(init.frac, init.esizmn);
         let half = 0.5 * init.bsize;
         let size = Vec3::new(
             init.cells[0] as f64 * init.bsize,

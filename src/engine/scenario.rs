@@ -7,7 +7,7 @@
 
 use super::body::Prototype;
 use super::guard::EngineError;
-use super::params::InitParams;
+use super::params::{ContactSpec, InitParams, MaterialSpec};
 use super::world::World;
 use crate::geom::hull::convex_hull;
 use crate::geom::{Polyhedron, Vec3};
@@ -106,8 +106,16 @@ pub fn dropped_pile(spec: &PileSpec) -> Result<World, EngineError> {
     };
     let mut w = World::new(
         init,
-        &[(9.79e7, 0.25, gamma * spec.gravity / 9.81)],
-        &[(spec.kn, 0.5 * spec.kn, 0.6)],
+        &[MaterialSpec {
+            e: 9.79e7,
+            nu: 0.25,
+            unit_weight: gamma * spec.gravity / 9.81,
+        }],
+        &[ContactSpec {
+            kn: spec.kn,
+            ks: 0.5 * spec.kn,
+            tan_phi: 0.6,
+        }],
     )?;
     let (x0, x1) = (margin, margin + width);
     w.add_plane(0, Vec3::new(x0, x0, margin), Vec3::z(), vec![])?;
@@ -141,11 +149,12 @@ pub fn dropped_pile(spec: &PileSpec) -> Result<World, EngineError> {
         );
         let b = w.add_block_of(&proto, scale, at, rotation, 0, false, None)?;
         let a = spec.agitation;
-        w.blocks[b].velocity = Vec3::new(
+        let v = Vec3::new(
             rng.random_range(-1.0..1.0) * a,
             rng.random_range(-1.0..1.0) * a,
             rng.random_range(-1.0..1.0) * a - spec.drop_speed,
         );
+        w.set_block_motion(b, v, Vec3::zeros());
     }
     w.reset_energy_guard();
     Ok(w)

@@ -1,49 +1,30 @@
-//! The world state and one cycle (facts §4.2). Everything a continuation needs is in `World`
-//! and serialisable; scratch buffers (cell grid, global corners) are derived and rebuilt by
-//! [`World::refresh_derived`].
+//! The world: the model (settings, materials, pairs), the bodies, the contacts, the load
+//! schedule and the clock, each a part with its own file; this file holds the struct, its
+//! construction, what outputs may read, and the restart layout. One cycle is in step.rs, the
+//! model changes of CHNG and friends in change.rs.
+//!
+//! Everything a continuation needs is in `World` and serialisable; scratch buffers (cell grid,
+//! global corners) are derived and rebuilt by [`World::refresh_derived`].
 
-use super::body::{Block, Other, Prototype};
-use super::detect::detect_blocks;
-use super::guard::{EngineError, GuardParams};
-use super::integrate::{StepConstants, integrate_block, refresh_corners};
-use super::law::{ContactLaw, LawConstants, LawKind, PairForce, ShearHistory, SideMotion};
-use super::master::{Master, MasterControl};
-use super::params::{Constants, InitParams, Material, PairProps, PairTable, k1_of};
-use super::plane::{Plane, PlaneBc};
-use crate::contact::grid::CellGrid;
-use crate::contact::wall::{WallPlane, centroid_distance, detect_wall};
-use crate::contact::{
-    CommonPlane, ContactGeometry, ContactPoint, ContactPoints, CpMethod, DetectParams, PairHistory,
+use super::bodies::{Bodies, MasterLoading};
+use super::body::{Block, Prototype};
+use super::contacts::{ContactReport, Contacts, PairSlot};
+use super::error::EngineError;
+use super::guard::EnergyLedger;
+use super::integrate::refresh_corners;
+use super::master::Master;
+#[cfg(any(test, feature = "testkit"))]
+use super::master::MasterControl;
+use super::params::{
+    Constants, ContactSpec, InitParams, LawKind, Material, MaterialSpec, Model, PairProps,
+    PairTable, Params,
 };
+use super::plane::{Plane, PlaneBc};
+use crate::contact::CpMethod;
 use crate::geom::{Polyhedron, Vec3};
 use nalgebra::UnitQuaternion;
-use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
-
-/// Engine settings: INIT's numbers, the derived constants, and the model choices.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Params {
-    /// INIT's numbers (POWER2 and damping ratios updated by CHNG).
-    pub init: InitParams,
-    /// Derived constants (DT, AA1–AA4, TOLCTC, ...).
-    pub consts: Constants,
-    /// The contact force law.
-    pub law: LawKind,
-    /// Common-plane method (CNFG CP_METHOD).
-    pub cp_method: CpMethod,
-    /// Verlet skin of the neighbour lists (default TOLCTC: the original's re-detection rhythm,
-    /// a cell being re-detected after TOLCTC/2 of motion).
-    pub skin: f64,
-    /// Use the original's rough update between full checks (facts §4.5); `false` runs a full,
-    /// warm-started check of every candidate pair every cycle.
-    pub rough_update: bool,
-    /// CNFG PROBLEMDIMENSION 2D: blocks move in the x–z plane and turn about y only (the
-    /// corner placement of facts §4.8 is the generator's business).
-    pub two_d: bool,
-    /// Run guards.
-    pub guard: GuardParams,
-}
 
 /// A pending AFRC request: at `cycle` the vector is added permanently to the block's constant
 /// force or moment (facts §2 AFRC).
@@ -70,58 +51,6 @@ pub struct Elimination {
     pub position: Vec3,
 }
 
-/// The persistent state of one candidate pair: its last common plane and points, and its
-/// shear history (facts §4.5 states; §4.7 shear carried across steps).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct PairSlot {
-    /// Body A (block index).
-    pub a: u32,
-    /// Body B.
-    pub b: Other,
-    /// Whether the last detection kept a plane (real or potential contact).
-    pub has_plane: bool,
-    /// Last geometry (plane, gap, points).
-    pub geom: ContactGeometry,
-    /// Warm start of the next common-plane search (block–block pairs).
-    pub warm: Option<PairHistory>,
-    /// Sum of both blocks' step moves since the pair's last full check.
-    pub moved: f64,
-    /// Shear history.
-    pub hist: ShearHistory,
-    /// Forces of this step.
-    pub force: PairForce,
-}
-
-impl PairSlot {
-    fn new(a: u32, b: Other) -> Self {
-        PairSlot {
-            a,
-            b,
-            has_plane: false,
-            geom: ContactGeometry {
-                plane: CommonPlane {
-                    normal: Vec3::zeros(),
-                    point: Vec3::zeros(),
-                },
-                gap: f64::INFINITY,
-                points: ContactPoints::new(),
-            },
-            warm: None,
-            moved: 0.0,
-            hist: ShearHistory::default(),
-            force: PairForce::default(),
-        }
-    }
-    /// Key for ordering: (A, B).
-    fn key(&self) -> (u32, Other) {
-        (self.a, self.b)
-    }
-    /// Whether the pair is in real contact (some point in penetration).
-    pub fn touching(&self) -> bool {
-        self.force.active_points > 0
-    }
-}
-
 /// Description of a block to add.
 #[derive(Clone, Debug)]
 pub struct BlockSpec {
@@ -139,82 +68,17 @@ pub struct BlockSpec {
     pub prototype: Option<usize>,
 }
 
-/// One contact as reported to outputs.
-#[derive(Clone, Debug, PartialEq)]
-pub struct ContactReport {
-    /// Body A.
-    pub a: usize,
-    /// Body B.
-    pub b: Other,
-    /// The common plane.
-    pub plane: CommonPlane,
-    /// Gap (negative for overlap).
-    pub gap: f64,
-    /// Points.
-    pub points: Vec<ContactPoint>,
-    /// Σ normal spring force.
-    pub normal_sum: f64,
-    /// Shear force on A.
-    pub shear: Vec3,
-    /// Slipped.
-    pub slipped: bool,
-    /// Total force on A (B gets the opposite).
-    pub force_a: Vec3,
-}
-
 /// Bytes held by the world, by part (see [`World::memory_breakdown`]).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct MemoryBreakdown {
-    /// Block records and their global corners.
+    /// Block structs and their global corners.
     pub blocks: usize,
-    /// Shapes (corners in the body frame, faces, edges, neighbours); a shared prototype counts
-    /// once.
+    /// Shapes (shared prototypes counted once).
     pub shapes: usize,
-    /// Pair slots: common plane, points, warm start, shear history, forces.
+    /// Pair slots (contact state).
     pub contacts: usize,
-    /// Neighbour-search buffers and the cell grid.
+    /// Neighbour-search scratch.
     pub scratch: usize,
-}
-
-/// The world: every piece of state a continuation needs (serde), plus derived scratch.
-#[derive(Clone, Debug, Serialize, Deserialize)]
-pub struct World {
-    /// Settings and constants.
-    pub params: Params,
-    /// Materials.
-    pub materials: Vec<Material>,
-    /// Contact properties per material pair.
-    pub pairs: PairTable,
-    /// Blocks (slots; deleted ones stay with `alive = false`).
-    pub blocks: Vec<Block>,
-    /// Master blocks (slots).
-    pub masters: Vec<Master>,
-    /// Boundary conditions and GENM records of each master, by master index (master_bc.rs).
-    pub master_bcs: Vec<super::master_bc::MasterLoading>,
-    /// Planes (slots).
-    pub planes: Vec<Plane>,
-    /// Candidate pairs, sorted by (A, B), with their contact state.
-    pub slots: Vec<PairSlot>,
-    /// SKCT: material pairs whose contacts are skipped (either order).
-    pub skip_materials: Vec<(usize, usize)>,
-    /// AFRC requests (kept after use, as the original keeps its one request).
-    pub loads: Vec<ScheduledLoad>,
-    /// Eliminations so far.
-    pub eliminations: Vec<Elimination>,
-    /// Cycle within the current RUNN (c, from 0).
-    pub cycle: u64,
-    /// Cycles run in total.
-    pub total_cycles: u64,
-    /// Simulated time.
-    pub time: f64,
-    /// RRST has been run: no first-step halving for the rest of the job.
-    pub restarted: bool,
-    /// The neighbour lists must be rebuilt before the next detection.
-    pub rebuild: bool,
-    /// Energy guard: reference total energy and work put in since.
-    pub energy: super::guard::EnergyLedger,
-    #[serde(skip)]
-    scratch: Scratch,
 }
 
 /// Wall-clock time spent in each phase of the cycle since the last reset (for `bloks3d bench`;
@@ -235,14 +99,138 @@ pub struct StepTimings {
     pub rebuilds: u64,
 }
 
-#[derive(Clone, Debug, Default)]
-struct Scratch {
-    timings: StepTimings,
-    grid: CellGrid,
-    centres: Vec<Vec3>,
-    radii: Vec<f64>,
-    keys: Vec<(u32, Other)>,
-    block_pairs: Vec<(u32, u32)>,
+/// The world's clock.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Clock {
+    /// Cycle within the current RUNN (c, from 0).
+    pub cycle: u64,
+    /// Cycles run in total.
+    pub total_cycles: u64,
+    /// Simulated time (RRST sets it back to 0, as the original does).
+    pub time: f64,
+    /// RRST has been run: no first-step halving for the rest of the job.
+    pub restarted: bool,
+}
+
+/// The simulated system. Its parts are private to the engine: deck commands change it only
+/// through its methods, and outputs read it through the accessors below.
+#[derive(Clone, Debug)]
+pub struct World {
+    pub(super) model: Model,
+    pub(super) bodies: Bodies,
+    pub(super) contacts: Contacts,
+    /// AFRC requests (kept after use, as the original keeps its one request).
+    pub(super) loads: Vec<ScheduledLoad>,
+    pub(super) eliminations: Vec<Elimination>,
+    pub(super) clock: Clock,
+    /// Energy guard: reference total energy and work put in since.
+    pub(super) energy: EnergyLedger,
+    pub(super) timings: StepTimings,
+}
+
+/// The restart layout of a world: its parts' fields in one fixed order (format versions 1 and
+/// 2; the in-memory grouping may change without changing a restart byte).
+#[derive(Serialize)]
+struct WorldRef<'a> {
+    params: &'a Params,
+    materials: &'a Vec<Material>,
+    pairs: &'a PairTable,
+    blocks: &'a Vec<Block>,
+    masters: &'a Vec<Master>,
+    master_bcs: &'a Vec<MasterLoading>,
+    planes: &'a Vec<Plane>,
+    slots: &'a Vec<PairSlot>,
+    skip_materials: &'a Vec<(usize, usize)>,
+    loads: &'a Vec<ScheduledLoad>,
+    eliminations: &'a Vec<Elimination>,
+    cycle: u64,
+    total_cycles: u64,
+    time: f64,
+    restarted: bool,
+    rebuild: bool,
+    energy: &'a EnergyLedger,
+}
+
+/// [`WorldRef`] owned, for reading.
+#[derive(Deserialize)]
+struct WorldRepr {
+    params: Params,
+    materials: Vec<Material>,
+    pairs: PairTable,
+    blocks: Vec<Block>,
+    masters: Vec<Master>,
+    master_bcs: Vec<MasterLoading>,
+    planes: Vec<Plane>,
+    slots: Vec<PairSlot>,
+    skip_materials: Vec<(usize, usize)>,
+    loads: Vec<ScheduledLoad>,
+    eliminations: Vec<Elimination>,
+    cycle: u64,
+    total_cycles: u64,
+    time: f64,
+    restarted: bool,
+    rebuild: bool,
+    energy: EnergyLedger,
+}
+
+impl Serialize for World {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        WorldRef {
+            params: &self.model.params,
+            materials: &self.model.materials,
+            pairs: &self.model.pairs,
+            blocks: &self.bodies.blocks,
+            masters: &self.bodies.masters,
+            master_bcs: &self.bodies.master_bcs,
+            planes: &self.bodies.planes,
+            slots: &self.contacts.slots,
+            skip_materials: &self.contacts.skip,
+            loads: &self.loads,
+            eliminations: &self.eliminations,
+            cycle: self.clock.cycle,
+            total_cycles: self.clock.total_cycles,
+            time: self.clock.time,
+            restarted: self.clock.restarted,
+            rebuild: self.contacts.rebuild,
+            energy: &self.energy,
+        }
+        .serialize(s)
+    }
+}
+
+impl<'de> Deserialize<'de> for World {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<World, D::Error> {
+        let r = WorldRepr::deserialize(d)?;
+        Ok(World {
+            model: Model {
+                params: r.params,
+                materials: r.materials,
+                pairs: r.pairs,
+            },
+            bodies: Bodies {
+                blocks: r.blocks,
+                masters: r.masters,
+                master_bcs: r.master_bcs,
+                planes: r.planes,
+            },
+            contacts: Contacts {
+                slots: r.slots,
+                skip: r.skip_materials,
+                rebuild: r.rebuild,
+                scratch: Default::default(),
+            },
+            loads: r.loads,
+            eliminations: r.eliminations,
+            clock: Clock {
+                cycle: r.cycle,
+                total_cycles: r.total_cycles,
+                time: r.time,
+                restarted: r.restarted,
+            },
+            energy: r.energy,
+            timings: StepTimings::default(),
+        })
+    }
 }
 
 impl World {
@@ -250,8 +238,8 @@ impl World {
     /// (kn, ks, tan φ per pair, lower triangle by rows). Derives the constants of facts §4.1.
     pub fn new(
         init: InitParams,
-        materials: &[(f64, f64, f64)],
-        pairs: &[(f64, f64, f64)],
+        materials: &[MaterialSpec],
+        pairs: &[ContactSpec],
     ) -> Result<World, EngineError> {
         let g = init.gravity.norm();
         if g == 0.0 || !g.is_finite() {
@@ -275,23 +263,11 @@ impl World {
         }
         let mats: Vec<Material> = materials
             .iter()
-            .map(|&(e, nu, gamma)| Material {
-                e,
-                nu,
-                density: gamma / g,
-            })
+            .map(|m| Material::from_spec(m, g))
             .collect();
         let table = PairTable {
             nmat,
-            props: pairs
-                .iter()
-                .map(|&(kn, ks, tan_phi)| PairProps {
-                    kn,
-                    ks,
-                    tan_phi,
-                    k1: k1_of(kn, init.bsizav, init.power2, init.frac),
-                })
-                .collect(),
+            props: pairs.iter().map(|p| PairProps::new(p, &init)).collect(),
         };
         let p00 = table.props[0];
         if !(p00.kn > 0.0 && mats[0].density > 0.0) {
@@ -303,42 +279,50 @@ impl World {
         let consts = Constants::derive(&init, mats[0].density, p00.kn, p00.ks);
         let skin = consts.tolctc;
         Ok(World {
-            params: Params {
-                init,
-                consts,
-                law: LawKind::default(),
-                cp_method: CpMethod::default(),
-                skin,
-                rough_update: true,
-                two_d: false,
-                guard: GuardParams::default(),
+            model: Model {
+                params: Params {
+                    init,
+                    consts,
+                    law: LawKind::default(),
+                    cp_method: CpMethod::default(),
+                    skin,
+                    rough_update: true,
+                    two_d: false,
+                    guard: Default::default(),
+                },
+                materials: mats,
+                pairs: table,
             },
-            materials: mats,
-            pairs: table,
-            blocks: Vec::new(),
-            masters: Vec::new(),
-            master_bcs: Vec::new(),
-            planes: Vec::new(),
-            slots: Vec::new(),
-            skip_materials: Vec::new(),
+            bodies: Bodies::default(),
+            contacts: Contacts {
+                rebuild: true,
+                ..Default::default()
+            },
             loads: Vec::new(),
             eliminations: Vec::new(),
-            cycle: 0,
-            total_cycles: 0,
-            time: 0.0,
-            restarted: false,
-            rebuild: true,
+            clock: Clock::default(),
             energy: Default::default(),
-            scratch: Scratch::default(),
+            timings: StepTimings::default(),
         })
     }
 
     /// Rebuilds derived data after deserialisation (global corners).
     pub fn refresh_derived(&mut self) {
-        for b in &mut self.blocks {
+        for b in &mut self.bodies.blocks {
             let m = b.step_move;
             refresh_corners(b);
             b.step_move = m;
+        }
+    }
+
+    /// The model choices a deck makes before INIT or RRST (CNFG CP_METHOD, PROBLEMDIMENSION
+    /// 2D): `None` and `false` leave the world's own choice.
+    pub fn set_model_choices(&mut self, cp_method: Option<CpMethod>, two_d: bool) {
+        if let Some(m) = cp_method {
+            self.model.params.cp_method = m;
+        }
+        if two_d {
+            self.model.params.two_d = true;
         }
     }
 
@@ -369,10 +353,10 @@ impl World {
         fixed: bool,
         prototype: Option<usize>,
     ) -> Result<usize, EngineError> {
-        let mat = self.materials.get(material).ok_or_else(|| {
+        let mat = self.model.materials.get(material).ok_or_else(|| {
             EngineError::Setup(format!(
                 "block material {material} does not exist ({} materials)",
-                self.materials.len()
+                self.model.materials.len()
             ))
         })?;
         let mut b = Block::from_prototype(
@@ -382,23 +366,23 @@ impl World {
             rotation,
             material,
             mat.density,
-            self.params.consts.tolctc,
+            self.model.params.consts.tolctc,
         );
         if b.mass.is_nan() || b.mass <= 0.0 || !b.moments.iter().all(|m| *m > 0.0) {
             return Err(EngineError::Setup(format!(
                 "block {} has no volume or inertia (mass {}, moments {:?}); are its faces counter-clockwise from outside?",
-                self.blocks.len(),
+                self.bodies.blocks.len(),
                 b.mass,
                 b.moments
             )));
         }
         b.fixed = fixed;
         b.prototype = prototype;
-        b.const_force = self.params.init.gravity * b.mass;
-        self.blocks.push(b);
-        self.rebuild = true;
+        b.const_force = self.model.params.init.gravity * b.mass;
+        self.bodies.blocks.push(b);
+        self.contacts.rebuild = true;
         self.energy.reset();
-        Ok(self.blocks.len() - 1)
+        Ok(self.bodies.blocks.len() - 1)
     }
 
     /// Makes a master block of the given individual blocks (facts §2 GENM, §4.4); its material
@@ -414,11 +398,11 @@ impl World {
             ));
         }
         for &i in &slaves {
-            match self.blocks.get(i) {
+            match self.bodies.blocks.get(i) {
                 None => {
                     return Err(EngineError::Setup(format!(
                         "master slave {i} does not exist ({} blocks)",
-                        self.blocks.len()
+                        self.bodies.blocks.len()
                     )));
                 }
                 Some(b) if !b.alive || b.master.is_some() => {
@@ -429,22 +413,24 @@ impl World {
                 _ => {}
             }
         }
-        let m = self.masters.len();
-        let master = Master::from_slaves(&self.blocks, slaves, material);
+        let m = self.bodies.masters.len();
+        let master = Master::from_slaves(&self.bodies.blocks, slaves, material);
         for &i in &master.slaves {
-            self.blocks[i].master = Some(m);
-            self.blocks[i].velocity = Vec3::zeros();
-            self.blocks[i].angular_velocity = Vec3::zeros();
+            self.bodies.blocks[i].master = Some(m);
+            self.bodies.blocks[i].velocity = Vec3::zeros();
+            self.bodies.blocks[i].angular_velocity = Vec3::zeros();
         }
-        self.masters.push(master);
-        self.rebuild = true;
+        self.bodies.masters.push(master);
+        self.contacts.rebuild = true;
         self.energy.reset();
         Ok(m)
     }
 
-    /// Sets how a master moves from the next cycle on.
+    /// Sets how a master moves from the next cycle on (test support: decks drive masters through
+    /// their BCs).
+    #[cfg(any(test, feature = "testkit"))]
     pub fn set_master_control(&mut self, m: usize, control: MasterControl) {
-        if let Some(ms) = self.masters.get_mut(m) {
+        if let Some(ms) = self.bodies.masters.get_mut(m) {
             ms.control = control;
             self.energy.reset();
         }
@@ -464,13 +450,13 @@ impl World {
                 "plane normal must be nonzero, found {normal:?}"
             )));
         }
-        if material >= self.materials.len() {
+        if material >= self.model.materials.len() {
             return Err(EngineError::Setup(format!(
                 "plane material {material} does not exist ({} materials)",
-                self.materials.len()
+                self.model.materials.len()
             )));
         }
-        self.planes.push(Plane {
+        self.bodies.planes.push(Plane {
             alive: true,
             material,
             point,
@@ -479,35 +465,37 @@ impl World {
             velocity: Vec3::zeros(),
             moved_since_build: 0.0,
         });
-        self.rebuild = true;
-        Ok(self.planes.len() - 1)
+        self.contacts.rebuild = true;
+        Ok(self.bodies.planes.len() - 1)
     }
 
     /// Removes a plane (EBND); its contacts go at the next neighbour rebuild (now).
     pub fn remove_plane(&mut self, k: usize) {
-        if let Some(p) = self.planes.get_mut(k) {
+        if let Some(p) = self.bodies.planes.get_mut(k) {
             p.alive = false;
-            self.rebuild = true;
+            self.contacts.rebuild = true;
         }
     }
 
     /// Deletes a block with its contacts (MBLK −1, EHBK, ...).
     pub fn delete_block(&mut self, i: usize) {
-        if let Some(b) = self.blocks.get_mut(i) {
+        if let Some(b) = self.bodies.blocks.get_mut(i) {
             b.alive = false;
-            self.rebuild = true;
+            self.contacts.rebuild = true;
         }
     }
 
     /// Starts a RUNN: the cycle counter restarts at 0 (first-step halving unless restarted).
     pub fn begin_run(&mut self) {
-        self.cycle = 0;
+        self.clock.cycle = 0;
     }
 
-    /// Marks the world as restarted (RRST): turns off first-step halving for the rest of the job.
+    /// Marks the world as restarted (RRST): turns off first-step halving for the rest of the
+    /// job, and sets the world's TIME back to 0 as the original does.
     pub fn mark_restarted(&mut self) {
-        self.restarted = true;
-        self.rebuild = true;
+        self.clock.restarted = true;
+        self.clock.time = 0.0;
+        self.contacts.rebuild = true;
     }
 
     /// Runs `n` cycles, calling `observer(world)` after each; stops early when it returns false.
@@ -527,401 +515,85 @@ impl World {
 
     /// Phase timings accumulated since the last [`World::reset_timings`].
     pub fn timings(&self) -> StepTimings {
-        self.scratch.timings
+        self.timings
     }
 
     /// Resets the phase timings.
     pub fn reset_timings(&mut self) {
-        self.scratch.timings = StepTimings::default();
+        self.timings = StepTimings::default();
     }
 
-    /// One cycle in the order of facts §4.2.
-    pub fn step(&mut self) -> Result<(), EngineError> {
-        let t_start = std::time::Instant::now();
-        let c = self.cycle;
-        let k = &self.params.consts;
-        let dt = k.dt;
-        // 1. Scheduled loads.
-        for l in &self.loads {
-            if l.cycle == c
-                && let Some(b) = self.blocks.get_mut(l.block)
-            {
-                if l.moment {
-                    b.const_moment += l.vector;
-                } else {
-                    b.const_force += l.vector;
-                }
-            }
-        }
-        // 2. Time.
-        self.time += dt;
-        let t_int = std::time::Instant::now();
-        let sk = StepConstants {
-            dt,
-            aa1: k.aa1,
-            aa2: k.aa2,
-            zero: k.zero,
-            halve: c == 0 && !self.restarted,
-            two_d: self.params.two_d,
-        };
-        // 3. Masters move, in index order, from their slaves' loads of the previous cycle; their
-        // BCs (master_bc.rs) set each one's control and BC force for this cycle first.
-        self.apply_master_bcs();
-        let mut drive_work = 0.0;
-        for m in &mut self.masters {
-            if m.alive {
-                m.step(&mut self.blocks, &sk);
-                if m.control.translation.iter().any(|t| t.is_some()) {
-                    drive_work -= (m.contact_force.dot(&m.velocity)
-                        + m.contact_moment.dot(&m.angular_velocity))
-                        * dt;
-                }
-            }
-        }
-        self.energy.work += drive_work + self.master_force_work();
-        // 4. Integration (forces of the previous cycle), in parallel over blocks.
-        let work_in: f64 = {
-            self.blocks.par_iter_mut().for_each(|b| {
-                if b.alive && !b.fixed && b.master.is_none() {
-                    integrate_block(b, &sk);
-                } else if b.master.is_none() {
-                    b.contact_force = Vec3::zeros();
-                    b.contact_moment = Vec3::zeros();
-                    b.step_move = 0.0;
-                }
-            });
-            // Work of non-gravity constant loads over the step (serial, fixed order).
-            let g = self.params.init.gravity;
-            let mut w = 0.0;
-            for b in &self.blocks {
-                if b.alive && !b.fixed && b.master.is_none() {
-                    let extra = b.const_force - g * b.mass;
-                    w += extra.dot(&b.velocity) * dt + b.const_moment.dot(&b.angular_velocity) * dt;
-                }
-            }
-            w
-        };
-        self.energy.work += work_in;
-        self.check_finite(c)?;
-        let t_int_end = std::time::Instant::now();
-        // 5. Planes move.
-        for p in &mut self.planes {
-            if p.alive {
-                p.advance(c, dt);
-            }
-        }
-        // 7. Elimination of individual blocks outside the limits.
-        let (lo, hi) = (self.params.consts.elim_min, self.params.consts.elim_max);
-        for (i, b) in self.blocks.iter_mut().enumerate() {
-            if b.alive
-                && !b.fixed
-                && b.master.is_none()
-                && (0..3).any(|d| b.position[d] < lo[d] || b.position[d] > hi[d])
-            {
-                b.alive = false;
-                self.rebuild = true;
-                self.eliminations.push(Elimination {
-                    cycle: self.total_cycles,
-                    block: i,
-                    position: b.position,
-                });
-            }
-        }
-        // 8. Neighbour search (Verlet lists on the cell grid), then detection and forces.
-        let t_ns = std::time::Instant::now();
-        let half_skin = 0.5 * self.params.skin;
-        if c == 0
-            || self.rebuild
-            || self.blocks.iter().any(|b| {
-                b.alive && (b.position - b.grid_ref).norm_squared() > half_skin * half_skin
-            })
-            || self
-                .planes
-                .iter()
-                .any(|p| p.alive && p.moved_since_build > half_skin)
-        {
-            self.rebuild_pairs();
-            self.scratch.timings.rebuilds += 1;
-        }
-        let t_ns_end = std::time::Instant::now();
-        self.detect_and_force(c == 0);
-        let t_df = t_ns_end.elapsed();
-        // 12. Contact forces onto the blocks, in slot order (fixed, thread-independent).
-        let mut plane_work = 0.0;
-        for s in &self.slots {
-            if s.force.active_points == 0 {
-                continue;
-            }
-            let f = &s.force;
-            let a = &mut self.blocks[s.a as usize];
-            a.contact_force += f.force_a;
-            a.contact_moment += f.moment_a;
-            match s.b {
-                Other::Block(j) => {
-                    let b = &mut self.blocks[j as usize];
-                    b.contact_force -= f.force_a;
-                    b.contact_moment += f.moment_b;
-                }
-                Other::Plane(k) => {
-                    plane_work -= f.force_a.dot(&self.planes[k as usize].velocity) * dt;
-                }
-            }
-        }
-        self.energy.work += plane_work;
-        self.check_overlap(c)?;
-        self.check_energy(c)?;
-        self.cycle += 1;
-        self.total_cycles += 1;
-        let t_end = std::time::Instant::now();
-        let tm = &mut self.scratch.timings;
-        tm.integration += t_int_end - t_int;
-        tm.neighbour_search += t_ns_end - t_ns;
-        tm.other += (t_end - t_start)
-            .saturating_sub(t_int_end - t_int)
-            .saturating_sub(t_ns_end - t_ns)
-            .saturating_sub(t_df);
-        Ok(())
+    // ----- what outputs read -----
+
+    /// Settings and derived constants.
+    pub fn params(&self) -> &Params {
+        &self.model.params
     }
 
-    fn skipped(&self, ma: usize, mb: usize) -> bool {
-        self.skip_materials
-            .iter()
-            .any(|&(x, y)| (x == ma && y == mb) || (x == mb && y == ma))
+    /// Materials by index.
+    pub fn materials(&self) -> &[Material] {
+        &self.model.materials
     }
 
-    /// Rebuilds the candidate pair list, carrying over the state of pairs that stay.
-    fn rebuild_pairs(&mut self) {
-        let skin = self.params.skin;
-        let s = &mut self.scratch;
-        if s.grid_dims_changed(&self.params.init) {
-            s.grid = CellGrid::new(self.params.init.cells, self.params.init.bsize);
-        }
-        s.centres.clear();
-        s.radii.clear();
-        for b in &self.blocks {
-            s.centres.push(b.position);
-            s.radii.push(b.radius);
-        }
-        let blocks = &self.blocks;
-        s.grid.build(&s.centres, |i| blocks[i].alive);
-        // Headroom of 25% over the last count, so that after warm-up the lists do not grow.
-        let grow = |len: usize| len + len / 4 + 16;
-        let want = grow(s.block_pairs.len());
-        if s.block_pairs.capacity() < want {
-            s.block_pairs.reserve(want - s.block_pairs.len());
-        }
-        let want = grow(s.keys.len());
-        if s.keys.capacity() < want {
-            s.keys.reserve(want - s.keys.len());
-        }
-        let want = grow(self.slots.len());
-        if self.slots.capacity() < want {
-            self.slots.reserve(want - self.slots.len());
-        }
-        s.block_pairs.clear();
-        let skip = &self.skip_materials;
-        let skipped = |ma: usize, mb: usize| {
-            skip.iter()
-                .any(|&(x, y)| (x == ma && y == mb) || (x == mb && y == ma))
-        };
-        s.grid.pairs(
-            &s.centres,
-            &s.radii,
-            skin,
-            |a, b| {
-                let (ba, bb) = (&blocks[a], &blocks[b]);
-                let both_fixed = ba.fixed && bb.fixed;
-                let same_master = ba.master.is_some() && ba.master == bb.master;
-                !both_fixed && !same_master && !skipped(ba.material, bb.material)
-            },
-            &mut s.block_pairs,
-        );
-        // Keys: for each A in order, its block partners then its planes.
-        s.keys.clear();
-        let mut bp = 0;
-        for (a, ba) in blocks.iter().enumerate() {
-            while bp < s.block_pairs.len() && s.block_pairs[bp].0 as usize == a {
-                s.keys.push((a as u32, Other::Block(s.block_pairs[bp].1)));
-                bp += 1;
-            }
-            if !ba.alive || ba.fixed {
-                continue;
-            }
-            for (k, p) in self.planes.iter().enumerate() {
-                if p.alive
-                    && !skipped(ba.material, p.material)
-                    && centroid_distance(
-                        &WallPlane {
-                            point: p.point,
-                            normal: p.normal,
-                        },
-                        &ba.position,
-                    )
-                    .abs()
-                        <= ba.radius + skin
-                {
-                    s.keys.push((a as u32, Other::Plane(k as u32)));
-                }
-            }
-        }
-        // Merge in place: slots whose key left are marked, new keys are appended, then one
-        // retain and one in-place sort (no second buffer). Growth keeps 25% headroom, so after
-        // warm-up rebuilds do not allocate.
-        let old_len = self.slots.len();
-        let mut fresh = 0;
-        let mut i = 0;
-        for &key in &s.keys {
-            while i < old_len && self.slots[i].key() < key {
-                i += 1;
-            }
-            if i < old_len && self.slots[i].key() == key {
-                i += 1;
-            } else {
-                fresh += 1;
-            }
-        }
-        let need = old_len + fresh;
-        if self.slots.capacity() < need {
-            self.slots.reserve(need + need / 4 - old_len);
-        }
-        let mut i = 0;
-        for &key in &s.keys {
-            while i < old_len && self.slots[i].key() < key {
-                self.slots[i].a = u32::MAX;
-                i += 1;
-            }
-            if i < old_len && self.slots[i].key() == key {
-                i += 1;
-            } else {
-                self.slots.push(PairSlot::new(key.0, key.1));
-            }
-        }
-        for slot in &mut self.slots[i..old_len] {
-            slot.a = u32::MAX;
-        }
-        self.slots.retain(|slot| slot.a != u32::MAX);
-        self.slots.sort_unstable_by_key(|slot| slot.key());
-        for b in &mut self.blocks {
-            b.grid_ref = b.position;
-        }
-        for p in &mut self.planes {
-            p.moved_since_build = 0.0;
-        }
-        self.rebuild = false;
+    /// The pair table.
+    pub fn pairs(&self) -> &PairTable {
+        &self.model.pairs
     }
 
-    /// Detection for every candidate pair, then the force law, each in parallel over pairs
-    /// (each pair writes only its own slot, so the result does not depend on the threads).
-    fn detect_and_force(&mut self, first_cycle: bool) {
-        let k = &self.params.consts;
-        let mut ctx = DetectParams::new(k.tolctc, self.params.init.frac);
-        ctx.first_cycle = first_cycle;
-        ctx.method = self.params.cp_method;
-        let rough = self.params.rough_update;
-        let blocks = &self.blocks;
-        let planes = &self.planes;
-        let t0 = std::time::Instant::now();
-        self.slots.par_iter_mut().for_each(|s| {
-            let a = &blocks[s.a as usize];
-            let found = match s.b {
-                Other::Plane(kp) => {
-                    let p = &planes[kp as usize];
-                    let wall = WallPlane {
-                        point: p.point,
-                        normal: p.normal,
-                    };
-                    let near =
-                        centroid_distance(&wall, &a.position).abs() <= a.radius + ctx.tolctc / 2.0;
-                    near && detect_wall(
-                        &a.world_corners,
-                        &a.position,
-                        &wall,
-                        ctx.tolctc,
-                        &mut s.geom,
-                    )
-                }
-                Other::Block(j) => {
-                    let b = &blocks[j as usize];
-                    let r = a.radius + b.radius;
-                    let near = (a.position - b.position).norm_squared() <= r * r;
-                    if !near {
-                        s.warm = None;
-                    }
-                    {
-                        if !rough {
-                            s.moved = f64::INFINITY;
-                        }
-                        near && detect_blocks(a, b, &mut s.warm, &mut s.moved, &ctx, &mut s.geom)
-                    }
-                }
-            };
-            // States (facts §4.5): gap < 3·TOLCTC is kept (potential or real), else discarded.
-            if !found || s.geom.gap >= 3.0 * ctx.tolctc {
-                s.has_plane = false;
-                s.geom.points.clear();
-                s.geom.gap = f64::INFINITY;
-                s.hist = ShearHistory::default();
-                s.force = PairForce::default();
-            } else {
-                s.has_plane = true;
-            }
-        });
-        let t1 = std::time::Instant::now();
-        let lk = LawConstants {
-            dt: k.dt,
-            aa3: k.aa3,
-            aa4: k.aa4,
-            power2: self.params.init.power2,
-        };
-        let law = self.params.law;
-        let pairs = &self.pairs;
-        self.slots.par_iter_mut().for_each(|s| {
-            if !s.has_plane {
-                return;
-            }
-            let a = &blocks[s.a as usize];
-            let ma = SideMotion {
-                centre: a.position,
-                velocity: a.velocity,
-                angular_velocity: a.angular_velocity,
-            };
-            let (mb, mat_b) = match s.b {
-                Other::Plane(kp) => {
-                    let p = &planes[kp as usize];
-                    (
-                        SideMotion {
-                            centre: p.point,
-                            velocity: p.velocity,
-                            angular_velocity: Vec3::zeros(),
-                        },
-                        p.material,
-                    )
-                }
-                Other::Block(j) => {
-                    let b = &blocks[j as usize];
-                    (
-                        SideMotion {
-                            centre: b.position,
-                            velocity: b.velocity,
-                            angular_velocity: b.angular_velocity,
-                        },
-                        b.material,
-                    )
-                }
-            };
-            let props = pairs.get(a.material, mat_b);
-            s.force = law.pair_force(&s.geom, &ma, &mb, props, &lk, &mut s.hist);
-        });
-        let t2 = std::time::Instant::now();
-        self.scratch.timings.detection += t1 - t0;
-        self.scratch.timings.forces += t2 - t1;
+    /// Block slots (deleted ones stay with `alive = false`).
+    pub fn blocks(&self) -> &[Block] {
+        &self.bodies.blocks
     }
 
-    // ----- queries -----
+    /// Plane slots (removed ones stay with `alive = false`).
+    pub fn planes(&self) -> &[Plane] {
+        &self.bodies.planes
+    }
+
+    /// Candidate pair slots in (A, B) order.
+    pub fn slots(&self) -> &[PairSlot] {
+        self.contacts.slots()
+    }
+
+    /// Whether the two materials are skipped (SKCT).
+    pub fn is_skipped(&self, ma: usize, mb: usize) -> bool {
+        self.contacts.is_skipped(ma, mb)
+    }
+
+    /// Eliminations so far.
+    pub fn eliminations(&self) -> &[Elimination] {
+        &self.eliminations
+    }
+
+    /// Cycle within the current RUNN.
+    pub fn cycle(&self) -> u64 {
+        self.clock.cycle
+    }
+
+    /// Cycles run in total.
+    pub fn total_cycles(&self) -> u64 {
+        self.clock.total_cycles
+    }
+
+    /// The world's simulated time (RRST sets it back to 0).
+    pub fn time(&self) -> f64 {
+        self.clock.time
+    }
+
+    /// Whether RRST has been run.
+    pub fn restarted(&self) -> bool {
+        self.clock.restarted
+    }
+
+    /// The time step.
+    pub fn dt(&self) -> f64 {
+        self.model.params.consts.dt
+    }
 
     /// Live block indices.
     pub fn live_blocks(&self) -> impl Iterator<Item = usize> + '_ {
-        self.blocks
+        self.bodies
+            .blocks
             .iter()
             .enumerate()
             .filter(|(_, b)| b.alive)
@@ -930,48 +602,37 @@ impl World {
 
     /// Number of live blocks.
     pub fn block_count(&self) -> usize {
-        self.blocks.iter().filter(|b| b.alive).count()
+        self.bodies.blocks.iter().filter(|b| b.alive).count()
+    }
+
+    /// Number of live planes.
+    pub fn plane_count(&self) -> usize {
+        self.bodies.planes.iter().filter(|p| p.alive).count()
     }
 
     /// Number of pairs in real contact.
     pub fn contact_count(&self) -> usize {
-        self.slots.iter().filter(|s| s.touching()).count()
+        self.contacts.contact_count()
     }
 
     /// The real contacts with their forces, in (A, B) order.
     pub fn contacts(&self) -> impl Iterator<Item = ContactReport> + '_ {
-        self.slots
-            .iter()
-            .filter(|s| s.touching())
-            .map(|s| ContactReport {
-                a: s.a as usize,
-                b: s.b,
-                plane: s.geom.plane,
-                gap: s.geom.gap,
-                points: s.geom.points.to_vec(),
-                normal_sum: s.force.normal_sum,
-                shear: s.hist.shear,
-                slipped: s.hist.slipped,
-                force_a: s.force.force_a,
-            })
-    }
-
-    /// Keys (A, B) of the pairs in real contact.
-    pub fn contact_keys(&self) -> Vec<(usize, Other)> {
-        self.slots
-            .iter()
-            .filter(|s| s.touching())
-            .map(|s| (s.a as usize, s.b))
-            .collect()
+        self.contacts.reports(&self.bodies, &self.model)
     }
 
     /// Total kinetic energy of the live, moving blocks (summed in index order).
     pub fn kinetic_energy(&self) -> f64 {
-        self.blocks
+        self.bodies
+            .blocks
             .iter()
             .filter(|b| b.alive && !b.fixed)
             .map(|b| b.kinetic_energy())
             .sum()
+    }
+
+    /// Total energy: kinetic + gravity potential + normal spring energy.
+    pub fn total_energy(&self) -> f64 {
+        super::guard::total_energy(&self.model, &self.bodies, &self.contacts)
     }
 
     /// Heap and inline bytes held by the blocks (with their shapes and global corners), the
@@ -985,21 +646,21 @@ impl World {
     /// [`World::memory_bytes`] by part.
     pub fn memory_breakdown(&self) -> MemoryBreakdown {
         use std::mem::size_of;
+        let blocks_v = &self.bodies.blocks;
         let mut shapes = 0;
-        let mut blocks = self.blocks.capacity() * size_of::<Block>();
-        let mut seen: Vec<(*const Polyhedron, usize)> = self
-            .blocks
+        let mut blocks = blocks_v.capacity() * size_of::<Block>();
+        let mut seen: Vec<(*const Polyhedron, usize)> = blocks_v
             .iter()
             .enumerate()
             .map(|(i, b)| (Arc::as_ptr(&b.shape), i))
             .collect();
         seen.sort_unstable();
         seen.dedup_by_key(|x| x.0);
-        for b in &self.blocks {
+        for b in blocks_v {
             blocks += b.world_corners.capacity() * size_of::<Vec3>();
         }
         for &(_, i) in &seen {
-            let p = &*self.blocks[i].shape;
+            let p = &*blocks_v[i].shape;
             shapes += p.corners.capacity() * size_of::<Vec3>()
                 + p.faces.capacity() * size_of::<Vec<usize>>()
                 + p.faces.iter().map(|f| f.capacity() * 8).sum::<usize>()
@@ -1008,259 +669,13 @@ impl World {
                 + p.neighbours.capacity() * size_of::<Vec<usize>>()
                 + p.neighbours.iter().map(|n| n.capacity() * 8).sum::<usize>();
         }
-        let s = &self.scratch;
+        let (contacts, scratch) = self.contacts.memory();
         MemoryBreakdown {
             blocks,
             shapes,
-            contacts: self.slots.capacity() * size_of::<PairSlot>(),
-            scratch: s.centres.capacity() * 24
-                + s.radii.capacity() * 8
-                + s.keys.capacity() * size_of::<(u32, Other)>()
-                + s.block_pairs.capacity() * 8
-                + s.grid.memory_bytes(),
+            contacts,
+            scratch,
         }
-    }
-
-    /// The time step.
-    pub fn dt(&self) -> f64 {
-        self.params.consts.dt
-    }
-
-    // ----- setters (CHNG and friends) -----
-
-    /// Sets DT directly (keeps AA1–AA4).
-    pub fn set_dt(&mut self, dt: f64) {
-        self.params.consts.dt = dt;
-    }
-
-    /// Sets the global damping ratio GLDGRT; AA1, AA2 recomputed with ρ0 (facts §2 CHNG).
-    pub fn set_global_damping(&mut self, gldgrt: f64) {
-        self.params.init.gldgrt = gldgrt;
-        // CHNG recomputes with the true minimum density (facts §2 CHNG), unlike INIT's ρ0.
-        let (rho_min, kn00) = (self.min_density(), self.pairs.props[0].kn);
-        let (a1, a2) =
-            super::params::global_damping(&self.params.init, rho_min, kn00, self.params.consts.dt);
-        self.params.consts.aa1 = a1;
-        self.params.consts.aa2 = a2;
-    }
-
-    /// The smallest material density (CHNG's ρmin, facts §2 CHNG).
-    fn min_density(&self) -> f64 {
-        self.materials
-            .iter()
-            .map(|m| m.density)
-            .fold(f64::INFINITY, f64::min)
-    }
-
-    /// Sets the contact damping ratio CTDGRT; AA3, AA4 recomputed (facts §2 CHNG).
-    pub fn set_contact_damping(&mut self, ctdgrt: f64) {
-        self.params.init.ctdgrt = ctdgrt;
-        let (rho_min, p) = (self.min_density(), self.pairs.props[0]);
-        let (a3, a4) = super::params::contact_damping(&self.params.init, rho_min, p.kn, p.ks);
-        self.params.consts.aa3 = a3;
-        self.params.consts.aa4 = a4;
-    }
-
-    /// Resets every block's constant force to m·g (CHNG GRAVITY; wipes AFRC additions).
-    pub fn set_gravity(&mut self, g: Vec3) {
-        self.params.init.gravity = g;
-        for b in &mut self.blocks {
-            b.const_force = g * b.mass;
-        }
-        self.energy.reset();
-    }
-
-    /// CHNG CONTACTPROP: stores the pair; for pair (0,0) scales DT, AA3, AA4 as the original.
-    pub fn set_contact_props(&mut self, i: usize, j: usize, kn: f64, ks: f64, tan_phi: f64) {
-        let idx = PairTable::index(i, j);
-        let old = self.pairs.props[idx];
-        let init = &self.params.init;
-        self.pairs.props[idx] = PairProps {
-            kn,
-            ks,
-            tan_phi,
-            k1: k1_of(kn, init.bsizav, init.power2, init.frac),
-        };
-        if idx == 0 {
-            let s = (old.kn / kn).sqrt();
-            let c = &mut self.params.consts;
-            c.dt *= s;
-            c.aa3 /= s;
-            c.aa4 *= s * ks / old.ks;
-        }
-        self.energy.reset();
-    }
-
-    /// CHNG TOLERANCE: TOLCTC and TOLRX scaled by `f` (bounding radii keep the old TOLCTC/2).
-    pub fn scale_tolerance(&mut self, f: f64) {
-        self.params.consts.tolctc *= f;
-        self.params.consts.tolrx *= f;
-    }
-
-    /// CHNG TIMESTEP (facts §2 CHNG): DT = f·2·√(ρmin·BSIZMN³/kn00) with ρmin the smallest
-    /// density, AA1 and AA2 recomputed, FRAC = f, TOLCTC = TOLRX = 0.4·f·ESIZMN; AA3, AA4
-    /// unchanged. K1 of every pair follows the new FRAC.
-    pub fn set_timestep_fraction(&mut self, f: f64) {
-        let rho_min = self.min_density();
-        let kn00 = self.pairs.props[0].kn;
-        let init = &mut self.params.init;
-        init.frac = f;
-        let dt = f * 2.0 * (rho_min * init.bsizmn.powi(3) / kn00).sqrt();
-        let (a1, a2) = super::params::global_damping(init, rho_min, kn00, dt);
-        let c = &mut self.params.consts;
-        c.dt = dt;
-        c.aa1 = a1;
-        c.aa2 = a2;
-        c.tolctc = 0.4 * f * init.esizmn;
-        c.tolrx = c.tolctc;
-        for pp in &mut self.pairs.props {
-            pp.k1 = k1_of(pp.kn, init.bsizav, init.power2, f);
-        }
-        self.energy.reset();
-    }
-
-    /// AMAT: appends materials (E, ν, unit weight γ) and the new pair rows (lower triangle by
-    /// rows for i = NMAT..NMAT+k−1, j = 0..i). DT and damping are not recomputed.
-    pub fn add_materials(
-        &mut self,
-        materials: &[(f64, f64, f64)],
-        pairs: &[(f64, f64, f64)],
-    ) -> Result<(), EngineError> {
-        let n0 = self.materials.len();
-        let n1 = n0 + materials.len();
-        let want = n1 * (n1 + 1) / 2 - n0 * (n0 + 1) / 2;
-        if pairs.len() != want {
-            return Err(EngineError::Setup(format!(
-                "{} new materials need {want} pair records, found {}",
-                materials.len(),
-                pairs.len()
-            )));
-        }
-        let g = self.params.init.gravity.norm();
-        for &(e, nu, gamma) in materials {
-            self.materials.push(Material {
-                e,
-                nu,
-                density: gamma / g,
-            });
-        }
-        let init = &self.params.init;
-        for &(kn, ks, tan_phi) in pairs {
-            self.pairs.props.push(PairProps {
-                kn,
-                ks,
-                tan_phi,
-                k1: k1_of(kn, init.bsizav, init.power2, init.frac),
-            });
-        }
-        self.pairs.nmat = n1;
-        Ok(())
-    }
-
-    /// CHNG MATERIALTYPE BLOCK: gives material `m` to blocks n1..=n2 (mass unchanged, as the
-    /// original keeps it).
-    pub fn set_block_material(&mut self, n1: usize, n2: usize, m: usize) {
-        for b in self.blocks.iter_mut().take(n2 + 1).skip(n1) {
-            b.material = m;
-        }
-        self.rebuild = true;
-    }
-
-    /// CHNG MATERIALTYPE BOUNDARY: gives material `m` to planes n1..=n2.
-    pub fn set_plane_material(&mut self, n1: usize, n2: usize, m: usize) {
-        for p in self.planes.iter_mut().take(n2 + 1).skip(n1) {
-            p.material = m;
-        }
-        self.rebuild = true;
-    }
-
-    /// CBLK: appends a copy of block `i` shifted by `offset`: same shape, mass, inertia and
-    /// constant force (AFRC additions included), zero velocities and contact forces.
-    pub fn copy_block(&mut self, i: usize, offset: Vec3) -> Result<usize, EngineError> {
-        let src = self.blocks.get(i).ok_or_else(|| {
-            EngineError::Setup(format!(
-                "block {i} does not exist ({} blocks)",
-                self.blocks.len()
-            ))
-        })?;
-        if src.master.is_some() {
-            return Err(EngineError::Setup(format!(
-                "block {i} belongs to a master; only individual blocks can be copied"
-            )));
-        }
-        let mut b = src.clone();
-        b.position += offset;
-        b.grid_ref = b.position;
-        b.velocity = Vec3::zeros();
-        b.angular_velocity = Vec3::zeros();
-        b.contact_force = Vec3::zeros();
-        b.contact_moment = Vec3::zeros();
-        refresh_corners(&mut b);
-        b.step_move = 0.0;
-        self.blocks.push(b);
-        self.rebuild = true;
-        self.energy.reset();
-        Ok(self.blocks.len() - 1)
-    }
-
-    /// CHNG EDISSIPATION: POWER2 (K1 of every pair recomputed with it).
-    pub fn set_power2(&mut self, p: f64) {
-        self.params.init.power2 = p;
-        let init = &self.params.init;
-        for pp in &mut self.pairs.props {
-            pp.k1 = k1_of(pp.kn, init.bsizav, p, init.frac);
-        }
-        self.energy.reset();
-    }
-
-    /// Restarts the energy guard's bookkeeping from the present state; call after editing the
-    /// state directly (ZVEL, velocities set by a command).
-    pub fn reset_energy_guard(&mut self) {
-        self.energy.reset();
-    }
-
-    /// ZVEL: zeroes every velocity.
-    pub fn zero_velocities(&mut self) {
-        for b in &mut self.blocks {
-            b.velocity = Vec3::zeros();
-            b.angular_velocity = Vec3::zeros();
-        }
-        for m in &mut self.masters {
-            m.velocity = Vec3::zeros();
-            m.angular_velocity = Vec3::zeros();
-        }
-        self.energy.reset();
-    }
-
-    /// Chooses the contact law.
-    pub fn set_law(&mut self, law: LawKind) {
-        self.params.law = law;
-        self.energy.reset();
-    }
-
-    /// SKCT: skip contacts between these material pairs (existing ones end at the rebuild).
-    pub fn set_skipped_materials(&mut self, pairs: Vec<(usize, usize)>) {
-        self.skip_materials = pairs;
-        self.rebuild = true;
-    }
-
-    /// Whether the two materials are skipped (SKCT).
-    pub fn is_skipped(&self, ma: usize, mb: usize) -> bool {
-        self.skipped(ma, mb)
-    }
-
-    /// AFRC: schedules a permanent addition to a block's constant force or moment.
-    pub fn schedule_load(&mut self, load: ScheduledLoad) {
-        self.loads.push(load);
-    }
-}
-
-impl Scratch {
-    fn grid_dims_changed(&self, init: &InitParams) -> bool {
-        self.grid_dims() != (init.cells, init.bsize)
-    }
-    fn grid_dims(&self) -> ([usize; 3], f64) {
-        self.grid.dims_and_size()
     }
 }
 
@@ -1281,6 +696,18 @@ mod tests {
         convex_hull(&pts).expect("cube")
     }
 
+    fn mat() -> MaterialSpec {
+        MaterialSpec {
+            e: 1e9,
+            nu: 0.25,
+            unit_weight: 2600.0 * 9.81,
+        }
+    }
+
+    fn pair(kn: f64, ks: f64, tan_phi: f64) -> ContactSpec {
+        ContactSpec { kn, ks, tan_phi }
+    }
+
     fn world() -> World {
         let init = InitParams {
             gravity: Vec3::new(0.0, 0.0, -9.81),
@@ -1297,8 +724,12 @@ mod tests {
         };
         World::new(
             init,
-            &[(1e9, 0.25, 2600.0 * 9.81), (1e9, 0.25, 2600.0 * 9.81)],
-            &[(1e8, 5e7, 0.5), (1e8, 5e7, 0.5), (1e8, 5e7, 0.5)],
+            &[mat(), mat()],
+            &[
+                pair(1e8, 5e7, 0.5),
+                pair(1e8, 5e7, 0.5),
+                pair(1e8, 5e7, 0.5),
+            ],
         )
         .expect("world")
     }
@@ -1318,18 +749,20 @@ mod tests {
     fn contactprop_of_pair_00_rescales_dt_aa3_aa4() {
         // facts §2 CHNG CONTACTPROP: s = √(kn_old/kn_new); DT·s, AA3/s, AA4·s·ks_new/ks_old.
         let mut w = world();
-        let c0 = w.params.consts.clone();
-        w.set_contact_props(0, 0, 4e8, 1e8, 0.7);
-        let c = w.params.consts.clone();
+        let c0 = w.model.params.consts.clone();
+        w.set_contact_props(0, 0, &pair(4e8, 1e8, 0.7))
+            .expect("pair");
+        let c = w.model.params.consts.clone();
         assert!((c.dt - c0.dt * 0.5).abs() < 1e-18);
         assert!((c.aa3 - c0.aa3 / 0.5).abs() < 1e-9);
         assert!((c.aa4 - c0.aa4 * 0.5 * 2.0).abs() < 1e-9);
         assert_eq!(c.aa1, c0.aa1);
-        assert_eq!(w.pairs.get(0, 0).tan_phi, 0.7);
+        assert_eq!(w.model.pairs.get(0, 0).tan_phi, 0.7);
         // Another pair leaves DT alone.
-        w.set_contact_props(1, 0, 1e9, 1e8, 0.2);
-        assert_eq!(w.params.consts.dt, c.dt);
-        assert_eq!(w.pairs.get(0, 1).kn, 1e9);
+        w.set_contact_props(1, 0, &pair(1e9, 1e8, 0.2))
+            .expect("pair");
+        assert_eq!(w.model.params.consts.dt, c.dt);
+        assert_eq!(w.model.pairs.get(0, 1).kn, 1e9);
     }
 
     #[test]
@@ -1338,10 +771,10 @@ mod tests {
         let i = w
             .add_block(spec(Vec3::new(5.0, 5.0, 5.0), 0))
             .expect("block");
-        w.blocks[i].velocity = Vec3::new(1.0, 0.0, 0.0);
-        w.blocks[i].const_force += Vec3::new(3.0, 0.0, 0.0);
-        let j = w.copy_block(i, Vec3::new(0.0, 2.0, 0.0)).expect("copy");
-        let (a, b) = (&w.blocks[i], &w.blocks[j]);
+        w.bodies.blocks[i].velocity = Vec3::new(1.0, 0.0, 0.0);
+        w.bodies.blocks[i].const_force += Vec3::new(3.0, 0.0, 0.0);
+        let j = w.copy_blocks(i, i, Vec3::new(0.0, 2.0, 0.0)).expect("copy");
+        let (a, b) = (&w.bodies.blocks[i], &w.bodies.blocks[j]);
         assert_eq!(b.position, Vec3::new(5.0, 7.0, 5.0));
         assert_eq!(b.mass, a.mass);
         assert_eq!(b.const_force, a.const_force);
@@ -1374,7 +807,7 @@ mod tests {
         let i = w
             .add_block(spec(Vec3::new(5.0, 5.0, 10.0), 0))
             .expect("block");
-        let m = w.blocks[i].mass;
+        let m = w.bodies.blocks[i].mass;
         w.schedule_load(ScheduledLoad {
             block: i,
             cycle: 3,
@@ -1385,10 +818,10 @@ mod tests {
         for _ in 0..3 {
             w.step().expect("step");
         }
-        assert_eq!(w.blocks[i].velocity.x, 0.0);
+        assert_eq!(w.bodies.blocks[i].velocity.x, 0.0);
         w.step().expect("step");
-        assert!((w.blocks[i].velocity.x - 2.0 * w.dt()).abs() < 1e-15);
-        assert!((w.blocks[i].const_force.x - 2.0 * m).abs() < 1e-9);
+        assert!((w.bodies.blocks[i].velocity.x - 2.0 * w.dt()).abs() < 1e-15);
+        assert!((w.bodies.blocks[i].const_force.x - 2.0 * m).abs() < 1e-9);
     }
 
     #[test]
@@ -1415,7 +848,7 @@ mod tests {
         w.set_timestep_fraction(0.05);
         let want = 0.05 * 2.0 * (2600.0f64 * 1.0 / 1e8).sqrt();
         assert!((w.dt() - want).abs() < 1e-15);
-        assert!((w.params.consts.tolctc - 0.4 * 0.05).abs() < 1e-15);
+        assert!((w.model.params.consts.tolctc - 0.4 * 0.05).abs() < 1e-15);
     }
 
     #[test]
@@ -1424,9 +857,9 @@ mod tests {
         // naming the cycle, the block and DT against √(m/Kn).
         let mut w = world();
         // A domain large enough that the block is not eliminated first.
-        w.params.init.bsize = 200.0;
-        w.params.consts.elim_min = Vec3::new(100.0, 100.0, 100.0);
-        w.params.consts.elim_max = Vec3::new(1900.0, 1900.0, 1900.0);
+        w.model.params.init.bsize = 200.0;
+        w.model.params.consts.elim_min = Vec3::new(100.0, 100.0, 100.0);
+        w.model.params.consts.elim_max = Vec3::new(1900.0, 1900.0, 1900.0);
         w.add_plane(0, Vec3::new(1000.0, 1000.0, 1000.0), Vec3::z(), vec![])
             .expect("plane");
         w.add_block(spec(Vec3::new(1000.0, 1000.0, 1000.499), 0))
@@ -1452,7 +885,8 @@ mod tests {
     fn excessive_overlap_is_stopped() {
         // A fast block into a soft plane: penetration beyond a quarter of its size.
         let mut w = world();
-        w.set_contact_props(0, 0, 1e3, 1e3, 0.5);
+        w.set_contact_props(0, 0, &pair(1e3, 1e3, 0.5))
+            .expect("pair");
         w.set_dt(1e-4);
         w.add_plane(0, Vec3::new(5.0, 5.0, 5.0), Vec3::z(), vec![])
             .expect("plane");
@@ -1461,8 +895,7 @@ mod tests {
             .expect("block");
         w.begin_run();
         w.step().expect("first step");
-        w.blocks[i].velocity = Vec3::new(0.0, 0.0, -20.0);
-        w.reset_energy_guard();
+        w.set_block_motion(i, Vec3::new(0.0, 0.0, -20.0), Vec3::zeros());
         let err = w.run(10_000, |_| true).expect_err("must stop");
         assert!(matches!(err, EngineError::Overlap { a: 0, .. }), "{err:?}");
         assert!(err.to_string().contains("plane 0"), "{err}");
@@ -1478,34 +911,34 @@ mod tests {
         let (g, dt) = (-9.81, w.dt());
         w.begin_run();
         w.step().expect("step");
-        assert!((w.blocks[i].velocity.z - 0.5 * g * dt).abs() < 1e-15);
+        assert!((w.bodies.blocks[i].velocity.z - 0.5 * g * dt).abs() < 1e-15);
         w.step().expect("step");
-        assert!((w.blocks[i].velocity.z - 1.5 * g * dt).abs() < 1e-15);
+        assert!((w.bodies.blocks[i].velocity.z - 1.5 * g * dt).abs() < 1e-15);
         // A second RUNN halves the whole updated velocity again.
         w.begin_run();
         w.step().expect("step");
-        assert!((w.blocks[i].velocity.z - 0.5 * 2.5 * g * dt).abs() < 1e-15);
+        assert!((w.bodies.blocks[i].velocity.z - 0.5 * 2.5 * g * dt).abs() < 1e-15);
         // After RRST: no halving.
         w.mark_restarted();
         w.begin_run();
-        let v = w.blocks[i].velocity.z;
+        let v = w.bodies.blocks[i].velocity.z;
         w.step().expect("step");
-        assert!((w.blocks[i].velocity.z - (v + g * dt)).abs() < 1e-15);
+        assert!((w.bodies.blocks[i].velocity.z - (v + g * dt)).abs() < 1e-15);
     }
 
     #[test]
     fn two_d_mode_keeps_motion_in_the_x_z_plane() {
         // facts §4.8: y motion and x/z rotation are zeroed.
         let mut w = world();
-        w.params.two_d = true;
+        w.model.params.two_d = true;
         let i = w
             .add_block(spec(Vec3::new(5.0, 5.0, 10.0), 0))
             .expect("block");
-        w.blocks[i].const_force += Vec3::new(1e3, 1e3, 0.0);
-        w.blocks[i].const_moment = Vec3::new(1e3, 1e3, 1e3);
+        w.bodies.blocks[i].const_force += Vec3::new(1e3, 1e3, 0.0);
+        w.bodies.blocks[i].const_moment = Vec3::new(1e3, 1e3, 1e3);
         w.begin_run();
         w.run(10, |_| true).expect("run");
-        let b = &w.blocks[i];
+        let b = &w.bodies.blocks[i];
         assert_eq!(b.position.y, 5.0);
         assert!(b.velocity.x > 0.0 && b.velocity.y == 0.0);
         assert!(b.angular_velocity.y > 0.0);

@@ -1,0 +1,341 @@
+//! What commands change in the model between cycles (CHNG and its keywords, AMAT, CBLK, SKCT,
+//! AFRC, ZVEL, MBND, the law): each change in one method that keeps the derived constants, the
+//! contact state and the energy guard consistent with it.
+
+use super::body::Other;
+use super::error::EngineError;
+#[cfg(any(test, feature = "testkit"))]
+use super::params::LawKind;
+use super::params::{
+    ContactSpec, Material, MaterialSpec, PairProps, PairTable, contact_tolerance, time_step,
+};
+use super::plane::PlaneBc;
+use super::world::{ScheduledLoad, World};
+use crate::geom::Vec3;
+
+impl World {
+    /// Sets DT directly, keeping AA1–AA4 (test support: analytic checks choose their step).
+    #[cfg(any(test, feature = "testkit"))]
+    pub fn set_dt(&mut self, dt: f64) {
+        self.model.params.consts.dt = dt;
+    }
+
+    /// Sets the global damping ratio GLDGRT; AA1, AA2 recomputed with ρ0 (facts §2 CHNG).
+    pub fn set_global_damping(&mut self, gldgrt: f64) {
+        self.model.params.init.gldgrt = gldgrt;
+        // CHNG recomputes with the true minimum density (facts §2 CHNG), unlike INIT's ρ0.
+        let (rho_min, kn00) = (self.model.min_density(), self.model.pairs.props[0].kn);
+        let (a1, a2) = super::params::global_damping(
+            &self.model.params.init,
+            rho_min,
+            kn00,
+            self.model.params.consts.dt,
+        );
+        self.model.params.consts.aa1 = a1;
+        self.model.params.consts.aa2 = a2;
+    }
+
+    /// Sets the contact damping ratio CTDGRT; AA3, AA4 recomputed (facts §2 CHNG).
+    pub fn set_contact_damping(&mut self, ctdgrt: f64) {
+        self.model.params.init.ctdgrt = ctdgrt;
+        let (rho_min, p) = (self.model.min_density(), self.model.pairs.props[0]);
+        let (a3, a4) = super::params::contact_damping(&self.model.params.init, rho_min, p.kn, p.ks);
+        self.model.params.consts.aa3 = a3;
+        self.model.params.consts.aa4 = a4;
+    }
+
+    /// Resets every block's constant force to m·g (CHNG GRAVITY; wipes AFRC additions).
+    pub fn set_gravity(&mut self, g: Vec3) {
+        self.model.params.init.gravity = g;
+        for b in &mut self.bodies.blocks {
+            b.const_force = g * b.mass;
+        }
+        self.energy.reset();
+    }
+
+    /// CHNG CONTACTPROP: stores the pair (either order of i, j); for pair (0,0) scales DT, AA3,
+    /// AA4 as the original does (facts §2 CHNG).
+    pub fn set_contact_props(
+        &mut self,
+        i: usize,
+        j: usize,
+        spec: &ContactSpec,
+    ) -> Result<(), EngineError> {
+        let n = self.model.materials.len();
+        if i >= n || j >= n {
+            return Err(EngineError::Setup(format!(
+                "material pair ({i}, {j}) does not exist ({n} materials)"
+            )));
+        }
+        let idx = PairTable::index(i, j);
+        let old = self.model.pairs.props[idx];
+        self.model.pairs.props[idx] = PairProps::new(spec, &self.model.params.init);
+        if idx == 0 {
+            let s = (old.kn / spec.kn).sqrt();
+            let c = &mut self.model.params.consts;
+            c.dt *= s;
+            c.aa3 /= s;
+            c.aa4 *= s * spec.ks / old.ks;
+        }
+        self.energy.reset();
+        Ok(())
+    }
+
+    /// CHNG TOLERANCE: TOLCTC and TOLRX scaled by `f` (bounding radii keep the old TOLCTC/2).
+    pub fn scale_tolerance(&mut self, f: f64) {
+        self.model.params.consts.tolctc *= f;
+        self.model.params.consts.tolrx *= f;
+    }
+
+    /// CHNG TIMESTEP (facts §2 CHNG): FRAC = f; DT = f·2·√(ρmin·BSIZMN³/kn00) with ρmin the
+    /// smallest density; AA1 and AA2 recomputed; TOLCTC = TOLRX = 0.4·f·ESIZMN and the Verlet
+    /// skin with it; AA3, AA4 unchanged; K1 of every pair follows the new FRAC; the neighbour
+    /// lists are rebuilt. Returns the new DT and the ρmin used.
+    pub fn set_timestep_fraction(&mut self, f: f64) -> (f64, f64) {
+        let rho_min = self.model.min_density();
+        let kn00 = self.model.pairs.props[0].kn;
+        let params = &mut self.model.params;
+        params.init.frac = f;
+        let init = &params.init;
+        let dt = time_step(f, rho_min, init.bsizmn, kn00);
+        let (a1, a2) = super::params::global_damping(init, rho_min, kn00, dt);
+        let c = &mut params.consts;
+        c.dt = dt;
+        c.aa1 = a1;
+        c.aa2 = a2;
+        c.tolctc = contact_tolerance(f, init.esizmn);
+        c.tolrx = c.tolctc;
+        params.skin = c.tolctc;
+        for pp in &mut self.model.pairs.props {
+            let spec = ContactSpec {
+                kn: pp.kn,
+                ks: pp.ks,
+                tan_phi: pp.tan_phi,
+            };
+            *pp = PairProps::new(&spec, &params.init);
+        }
+        self.contacts.rebuild = true;
+        self.energy.reset();
+        (dt, rho_min)
+    }
+
+    /// AMAT: appends materials and the new pair rows (lower triangle by rows for
+    /// i = NMAT..NMAT+k−1, j = 0..i). DT and damping are not recomputed (facts §2 AMAT).
+    pub fn add_materials(
+        &mut self,
+        materials: &[MaterialSpec],
+        pairs: &[ContactSpec],
+    ) -> Result<(), EngineError> {
+        let n0 = self.model.materials.len();
+        let n1 = n0 + materials.len();
+        let want = n1 * (n1 + 1) / 2 - n0 * (n0 + 1) / 2;
+        if pairs.len() != want {
+            return Err(EngineError::Setup(format!(
+                "{} new materials after {n0} need {want} pair records, found {}",
+                materials.len(),
+                pairs.len()
+            )));
+        }
+        let g = self.model.params.init.gravity.norm();
+        for m in materials {
+            self.model.materials.push(Material::from_spec(m, g));
+        }
+        let init = &self.model.params.init;
+        for p in pairs {
+            self.model.pairs.props.push(PairProps::new(p, init));
+        }
+        self.model.pairs.nmat = n1;
+        Ok(())
+    }
+
+    /// CHNG MATERIALTYPE: gives material `m` to blocks (or, with `boundary`, planes) n1..=n2
+    /// (a block's mass is unchanged, as the original keeps it).
+    pub fn set_material(
+        &mut self,
+        boundary: bool,
+        n1: usize,
+        n2: usize,
+        m: usize,
+    ) -> Result<(), EngineError> {
+        let nm = self.model.materials.len();
+        let n = if boundary {
+            self.bodies.planes.len()
+        } else {
+            self.bodies.blocks.len()
+        };
+        if m >= nm || n1 >= n || n2 >= n {
+            return Err(EngineError::Setup(format!(
+                "material {m} to {} {n1}..{n2}: there are {nm} materials and {n} {}",
+                if boundary { "boundaries" } else { "blocks" },
+                if boundary { "boundaries" } else { "blocks" }
+            )));
+        }
+        // n1 > n2 changes nothing, as the original's loop.
+        if boundary {
+            for p in self.bodies.planes.iter_mut().take(n2 + 1).skip(n1) {
+                p.material = m;
+            }
+        } else {
+            for b in self.bodies.blocks.iter_mut().take(n2 + 1).skip(n1) {
+                b.material = m;
+            }
+        }
+        self.contacts.rebuild = true;
+        Ok(())
+    }
+
+    /// CBLK: appends copies of blocks n1..=n2 shifted by `shift`: same shape, mass, inertia,
+    /// material and constant force (AFRC additions included); velocities, contact forces and the
+    /// last step move zeroed; deleted slots stay deleted. Contacts with both blocks in the range
+    /// are duplicated and shifted (their warm start dropped). Returns the first new index.
+    pub fn copy_blocks(&mut self, n1: usize, n2: usize, shift: Vec3) -> Result<usize, EngineError> {
+        let nb = self.bodies.blocks.len();
+        if n1 > n2 || n2 >= nb {
+            return Err(EngineError::Setup(format!(
+                "blocks {n1}..{n2} to copy: there are {nb} blocks"
+            )));
+        }
+        if let Some(i) = (n1..=n2).find(|&i| self.bodies.blocks[i].master.is_some()) {
+            return Err(EngineError::Setup(format!(
+                "block {i} belongs to a master; only individual blocks can be copied"
+            )));
+        }
+        let off = (nb - n1) as u32;
+        for i in n1..=n2 {
+            let mut b = self.bodies.blocks[i].clone();
+            b.position += shift;
+            b.grid_ref = b.position;
+            b.velocity = Vec3::zeros();
+            b.angular_velocity = Vec3::zeros();
+            b.contact_force = Vec3::zeros();
+            b.contact_moment = Vec3::zeros();
+            b.update_world_corners();
+            b.step_move = 0.0;
+            self.bodies.blocks.push(b);
+        }
+        let in_range = |j: u32| (n1..=n2).contains(&(j as usize));
+        let mut copies: Vec<_> = self
+            .contacts
+            .slots
+            .iter()
+            .filter(|sl| matches!(sl.b, Other::Block(j) if in_range(j)) && in_range(sl.a))
+            .cloned()
+            .map(|mut sl| {
+                sl.a += off;
+                if let Other::Block(j) = sl.b {
+                    sl.b = Other::Block(j + off);
+                }
+                sl.geom.plane.point += shift;
+                for p in sl.geom.points.as_mut_slice() {
+                    p.position += shift;
+                }
+                sl.warm = None;
+                sl
+            })
+            .collect();
+        copies.sort_by_key(|sl| (sl.a, sl.b));
+        self.contacts.slots.extend(copies);
+        self.contacts.rebuild = true;
+        self.energy.reset();
+        Ok(nb)
+    }
+
+    /// CHNG EDISSIPATION: POWER2 (K1 of every pair recomputed with it).
+    pub fn set_power2(&mut self, p: f64) {
+        self.model.params.init.power2 = p;
+        let init = &self.model.params.init;
+        for pp in &mut self.model.pairs.props {
+            let spec = ContactSpec {
+                kn: pp.kn,
+                ks: pp.ks,
+                tan_phi: pp.tan_phi,
+            };
+            *pp = PairProps::new(&spec, init);
+        }
+        self.energy.reset();
+    }
+
+    /// Restarts the energy guard's bookkeeping from the present state; call after editing the
+    /// state directly (ZVEL, velocities set by a command).
+    pub fn reset_energy_guard(&mut self) {
+        self.energy.reset();
+    }
+
+    /// ZVEL: zeroes every velocity.
+    pub fn zero_velocities(&mut self) {
+        for b in &mut self.bodies.blocks {
+            b.velocity = Vec3::zeros();
+            b.angular_velocity = Vec3::zeros();
+        }
+        for m in &mut self.bodies.masters {
+            m.velocity = Vec3::zeros();
+            m.angular_velocity = Vec3::zeros();
+        }
+        self.energy.reset();
+    }
+
+    /// Chooses the contact law (test support: the linear law of Eq. 2.8 for analytic checks;
+    /// no deck command selects it yet).
+    #[cfg(any(test, feature = "testkit"))]
+    pub fn set_law(&mut self, law: LawKind) {
+        self.model.params.law = law;
+        self.energy.reset();
+    }
+
+    /// SKCT: skip contacts between these material pairs (existing ones end at the rebuild).
+    pub fn set_skipped_materials(&mut self, pairs: Vec<(usize, usize)>) {
+        self.contacts.skip = pairs;
+        self.contacts.rebuild = true;
+    }
+
+    /// AFRC: the pending request, replacing the one before (the original keeps one request and
+    /// never clears it, so a later RUNN reaching the cycle adds it again; facts §2 AFRC).
+    pub fn schedule_load(&mut self, load: ScheduledLoad) {
+        self.loads.clear();
+        self.loads.push(load);
+    }
+
+    /// AFDM / AHFDM: sets block `i`'s constant force (replacing m·g and AFRC additions).
+    pub fn set_constant_force(&mut self, i: usize, force: Vec3) {
+        if let Some(b) = self.bodies.blocks.get_mut(i) {
+            b.const_force = force;
+        }
+    }
+
+    /// Sets a block's velocity and angular velocity (initial conditions of a test or a
+    /// generated pile); the energy guard starts again from the new state.
+    pub fn set_block_motion(&mut self, i: usize, velocity: Vec3, angular_velocity: Vec3) {
+        if let Some(b) = self.bodies.blocks.get_mut(i) {
+            b.velocity = velocity;
+            b.angular_velocity = angular_velocity;
+            self.energy.reset();
+        }
+    }
+
+    /// Full checks of every candidate pair every cycle (`false`) instead of the original's
+    /// rough update between full checks (facts §4.5; `bloks3d bench --full-checks`).
+    pub fn set_rough_update(&mut self, on: bool) {
+        self.model.params.rough_update = on;
+    }
+
+    /// Fixes a block in place (jflag 1) or frees it (test support).
+    #[cfg(any(test, feature = "testkit"))]
+    pub fn set_block_fixed(&mut self, i: usize, fixed: bool) {
+        if let Some(b) = self.bodies.blocks.get_mut(i) {
+            b.fixed = fixed;
+            self.contacts.rebuild = true;
+            self.energy.reset();
+        }
+    }
+
+    /// MBND: replaces plane `k`'s BCs (facts §2 MBND: the old BCs are replaced).
+    pub fn set_plane_bcs(&mut self, k: usize, bcs: Vec<PlaneBc>) -> Result<(), EngineError> {
+        let n = self.bodies.planes.len();
+        let p = self.bodies.planes.get_mut(k).ok_or_else(|| {
+            EngineError::Setup(format!("boundary {k} does not exist ({n} boundaries)"))
+        })?;
+        p.bcs = bcs;
+        self.energy.reset();
+        Ok(())
+    }
+}

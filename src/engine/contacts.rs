@@ -1,0 +1,482 @@
+//! The contact state of the world: one slot per candidate pair (its common plane, points, shear
+//! history and forces), the Verlet neighbour lists that decide the candidates, and the phases of
+//! a cycle that work on them (facts §4.2 steps 8–12): rebuild the candidates, detect every pair
+//! and run the force law, then hand the forces to the blocks in a fixed order.
+//!
+//! Every function here works on explicit parts ([`Bodies`], [`Model`]), not on the world.
+
+use super::bodies::Bodies;
+use super::body::{Block, Other};
+use super::detect::detect_blocks;
+use super::law::{ContactLaw, LawConstants, PairForce, PointForce, ShearHistory, SideMotion};
+use super::params::{InitParams, Model, PairProps};
+use crate::contact::grid::CellGrid;
+use crate::contact::wall::{WallPlane, centroid_distance, detect_wall};
+use crate::contact::{
+    CommonPlane, ContactGeometry, ContactPoint, ContactPoints, DetectParams, PairHistory,
+};
+use crate::geom::Vec3;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+/// The persistent state of one candidate pair: its last common plane and points, and its
+/// shear history (facts §4.5 states; §4.7 shear carried across steps).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PairSlot {
+    /// Body A (block index).
+    pub a: u32,
+    /// Body B.
+    pub b: Other,
+    /// Whether the last detection kept a plane (real or potential contact).
+    pub has_plane: bool,
+    /// Last geometry (plane, gap, points).
+    pub geom: ContactGeometry,
+    /// Warm start of the next common-plane search (block–block pairs).
+    pub warm: Option<PairHistory>,
+    /// Sum of both blocks' step moves since the pair's last full check.
+    pub moved: f64,
+    /// Shear history.
+    pub hist: ShearHistory,
+    /// Forces of this step.
+    pub force: PairForce,
+}
+
+impl PairSlot {
+    fn new(a: u32, b: Other) -> Self {
+        PairSlot {
+            a,
+            b,
+            has_plane: false,
+            geom: ContactGeometry {
+                plane: CommonPlane {
+                    normal: Vec3::zeros(),
+                    point: Vec3::zeros(),
+                },
+                gap: f64::INFINITY,
+                points: ContactPoints::new(),
+            },
+            warm: None,
+            moved: 0.0,
+            hist: ShearHistory::default(),
+            force: PairForce::default(),
+        }
+    }
+    /// Key for ordering: (A, B).
+    fn key(&self) -> (u32, Other) {
+        (self.a, self.b)
+    }
+    /// Whether the pair is in real contact (some point in penetration).
+    pub fn touching(&self) -> bool {
+        self.force.active_points > 0
+    }
+}
+
+/// One contact as reported to outputs, with the per-point forces the law applied.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ContactReport {
+    /// Body A.
+    pub a: usize,
+    /// Body B.
+    pub b: Other,
+    /// The common plane.
+    pub plane: CommonPlane,
+    /// Gap (negative for overlap).
+    pub gap: f64,
+    /// Points.
+    pub points: Vec<ContactPoint>,
+    /// The force the law applied at each point (same order as `points`), from
+    /// [`ContactLaw::point_forces`].
+    pub point_forces: Vec<PointForce>,
+    /// Σ normal spring force.
+    pub normal_sum: f64,
+    /// Shear force on A.
+    pub shear: Vec3,
+    /// Slipped.
+    pub slipped: bool,
+    /// Total force on A (B gets the opposite).
+    pub force_a: Vec3,
+}
+
+/// Neighbour-search scratch: derived, rebuilt when needed, never saved.
+#[derive(Clone, Debug, Default)]
+pub(super) struct Scratch {
+    grid: CellGrid,
+    centres: Vec<Vec3>,
+    radii: Vec<f64>,
+    keys: Vec<(u32, Other)>,
+    block_pairs: Vec<(u32, u32)>,
+}
+
+impl Scratch {
+    fn grid_dims_changed(&self, init: &InitParams) -> bool {
+        self.grid.dims_and_size() != (init.cells, init.bsize)
+    }
+}
+
+/// The contact state: pair slots in (A, B) order, the SKCT list, and whether the candidate
+/// lists must be rebuilt at the next cycle.
+#[derive(Clone, Debug, Default)]
+pub struct Contacts {
+    /// Candidate pairs with their state, sorted by (A, B).
+    pub(super) slots: Vec<PairSlot>,
+    /// SKCT: material pairs whose contacts are skipped.
+    pub(super) skip: Vec<(usize, usize)>,
+    /// The candidate lists are rebuilt at the next cycle (blocks, planes or materials changed).
+    pub(super) rebuild: bool,
+    pub(super) scratch: Scratch,
+}
+
+/// Whether the material pair (ma, mb) is in the SKCT list, in either order.
+fn skipped(skip: &[(usize, usize)], ma: usize, mb: usize) -> bool {
+    skip.iter()
+        .any(|&(x, y)| (x == ma && y == mb) || (x == mb && y == ma))
+}
+
+/// The motion of a pair's body B (a block or a plane) and its material.
+fn side_b(bodies: &Bodies, b: Other) -> (SideMotion, usize) {
+    match b {
+        Other::Plane(kp) => {
+            let p = &bodies.planes[kp as usize];
+            (
+                SideMotion {
+                    centre: p.point,
+                    velocity: p.velocity,
+                    angular_velocity: Vec3::zeros(),
+                },
+                p.material,
+            )
+        }
+        Other::Block(j) => {
+            let b = &bodies.blocks[j as usize];
+            (side_of(b), b.material)
+        }
+    }
+}
+
+fn side_of(a: &Block) -> SideMotion {
+    SideMotion {
+        centre: a.position,
+        velocity: a.velocity,
+        angular_velocity: a.angular_velocity,
+    }
+}
+
+/// The law's constants of this cycle (facts §4.1).
+fn law_constants(model: &Model) -> LawConstants {
+    let k = &model.params.consts;
+    LawConstants {
+        dt: k.dt,
+        aa3: k.aa3,
+        aa4: k.aa4,
+        power2: model.params.init.power2,
+    }
+}
+
+impl Contacts {
+    /// Candidate pair slots in (A, B) order.
+    pub fn slots(&self) -> &[PairSlot] {
+        &self.slots
+    }
+
+    /// Whether the two materials are skipped (SKCT).
+    pub fn is_skipped(&self, ma: usize, mb: usize) -> bool {
+        skipped(&self.skip, ma, mb)
+    }
+
+    /// The properties of a slot's material pair.
+    pub(super) fn props<'m>(model: &'m Model, bodies: &Bodies, s: &PairSlot) -> &'m PairProps {
+        let mb = match s.b {
+            Other::Block(j) => bodies.blocks[j as usize].material,
+            Other::Plane(k) => bodies.planes[k as usize].material,
+        };
+        model.pairs.get(bodies.blocks[s.a as usize].material, mb)
+    }
+
+    /// Whether the candidate lists must be rebuilt this cycle: first cycle, a change of the
+    /// model, or a block or plane that moved more than half the Verlet skin since the last
+    /// build.
+    pub(super) fn needs_rebuild(&self, first: bool, bodies: &Bodies, skin: f64) -> bool {
+        let half_skin = 0.5 * skin;
+        first
+            || self.rebuild
+            || bodies.blocks.iter().any(|b| {
+                b.alive && (b.position - b.grid_ref).norm_squared() > half_skin * half_skin
+            })
+            || bodies
+                .planes
+                .iter()
+                .any(|p| p.alive && p.moved_since_build > half_skin)
+    }
+
+    /// Rebuilds the candidate pair list, carrying over the state of pairs that stay.
+    pub(super) fn rebuild_pairs(&mut self, bodies: &mut Bodies, model: &Model) {
+        let skin = model.params.skin;
+        let init = &model.params.init;
+        let s = &mut self.scratch;
+        if s.grid_dims_changed(init) {
+            s.grid = CellGrid::new(init.cells, init.bsize);
+        }
+        s.centres.clear();
+        s.radii.clear();
+        for b in &bodies.blocks {
+            s.centres.push(b.position);
+            s.radii.push(b.radius);
+        }
+        let blocks = &bodies.blocks;
+        s.grid.build(&s.centres, |i| blocks[i].alive);
+        // Headroom of 25% over the last count, so that after warm-up the lists do not grow.
+        let grow = |len: usize| len + len / 4 + 16;
+        let want = grow(s.block_pairs.len());
+        if s.block_pairs.capacity() < want {
+            s.block_pairs.reserve(want - s.block_pairs.len());
+        }
+        let want = grow(s.keys.len());
+        if s.keys.capacity() < want {
+            s.keys.reserve(want - s.keys.len());
+        }
+        let want = grow(self.slots.len());
+        if self.slots.capacity() < want {
+            self.slots.reserve(want - self.slots.len());
+        }
+        s.block_pairs.clear();
+        let skip = &self.skip;
+        s.grid.pairs(
+            &s.centres,
+            &s.radii,
+            skin,
+            |a, b| {
+                let (ba, bb) = (&blocks[a], &blocks[b]);
+                let both_fixed = ba.fixed && bb.fixed;
+                let same_master = ba.master.is_some() && ba.master == bb.master;
+                !both_fixed && !same_master && !skipped(skip, ba.material, bb.material)
+            },
+            &mut s.block_pairs,
+        );
+        // Keys: for each A in order, its block partners then its planes.
+        s.keys.clear();
+        let mut bp = 0;
+        for (a, ba) in blocks.iter().enumerate() {
+            while bp < s.block_pairs.len() && s.block_pairs[bp].0 as usize == a {
+                s.keys.push((a as u32, Other::Block(s.block_pairs[bp].1)));
+                bp += 1;
+            }
+            if !ba.alive || ba.fixed {
+                continue;
+            }
+            for (k, p) in bodies.planes.iter().enumerate() {
+                if p.alive
+                    && !skipped(skip, ba.material, p.material)
+                    && centroid_distance(
+                        &WallPlane {
+                            point: p.point,
+                            normal: p.normal,
+                        },
+                        &ba.position,
+                    )
+                    .abs()
+                        <= ba.radius + skin
+                {
+                    s.keys.push((a as u32, Other::Plane(k as u32)));
+                }
+            }
+        }
+        // Merge in place: slots whose key left are marked, new keys are appended, then one
+        // retain and one in-place sort (no second buffer). Growth keeps 25% headroom, so after
+        // warm-up rebuilds do not allocate.
+        let old_len = self.slots.len();
+        let mut fresh = 0;
+        let mut i = 0;
+        for &key in &s.keys {
+            while i < old_len && self.slots[i].key() < key {
+                i += 1;
+            }
+            if i < old_len && self.slots[i].key() == key {
+                i += 1;
+            } else {
+                fresh += 1;
+            }
+        }
+        let need = old_len + fresh;
+        if self.slots.capacity() < need {
+            self.slots.reserve(need + need / 4 - old_len);
+        }
+        let mut i = 0;
+        for &key in &s.keys {
+            while i < old_len && self.slots[i].key() < key {
+                self.slots[i].a = u32::MAX;
+                i += 1;
+            }
+            if i < old_len && self.slots[i].key() == key {
+                i += 1;
+            } else {
+                self.slots.push(PairSlot::new(key.0, key.1));
+            }
+        }
+        for slot in &mut self.slots[i..old_len] {
+            slot.a = u32::MAX;
+        }
+        self.slots.retain(|slot| slot.a != u32::MAX);
+        self.slots.sort_unstable_by_key(|slot| slot.key());
+        for b in &mut bodies.blocks {
+            b.grid_ref = b.position;
+        }
+        for p in &mut bodies.planes {
+            p.moved_since_build = 0.0;
+        }
+        self.rebuild = false;
+    }
+
+    /// Detection for every candidate pair, then the force law, each in parallel over pairs
+    /// (each pair writes only its own slot, so the result does not depend on the threads).
+    /// Returns the time spent in detection and in the law.
+    pub(super) fn detect_and_force(
+        &mut self,
+        bodies: &Bodies,
+        model: &Model,
+        first_cycle: bool,
+    ) -> (std::time::Duration, std::time::Duration) {
+        let params = &model.params;
+        let mut ctx = DetectParams::new(params.consts.tolctc, params.init.frac);
+        ctx.first_cycle = first_cycle;
+        ctx.method = params.cp_method;
+        let rough = params.rough_update;
+        let blocks = &bodies.blocks;
+        let planes = &bodies.planes;
+        let t0 = std::time::Instant::now();
+        self.slots.par_iter_mut().for_each(|s| {
+            let a = &blocks[s.a as usize];
+            let found = match s.b {
+                Other::Plane(kp) => {
+                    let p = &planes[kp as usize];
+                    let wall = WallPlane {
+                        point: p.point,
+                        normal: p.normal,
+                    };
+                    let near =
+                        centroid_distance(&wall, &a.position).abs() <= a.radius + ctx.tolctc / 2.0;
+                    near && detect_wall(
+                        &a.world_corners,
+                        &a.position,
+                        &wall,
+                        ctx.tolctc,
+                        &mut s.geom,
+                    )
+                }
+                Other::Block(j) => {
+                    let b = &blocks[j as usize];
+                    let r = a.radius + b.radius;
+                    let near = (a.position - b.position).norm_squared() <= r * r;
+                    if !near {
+                        s.warm = None;
+                    }
+                    if !rough {
+                        s.moved = f64::INFINITY;
+                    }
+                    near && detect_blocks(a, b, &mut s.warm, &mut s.moved, &ctx, &mut s.geom)
+                }
+            };
+            // States (facts §4.5): gap < 3·TOLCTC is kept (potential or real), else discarded.
+            if !found || s.geom.gap >= 3.0 * ctx.tolctc {
+                s.has_plane = false;
+                s.geom.points.clear();
+                s.geom.gap = f64::INFINITY;
+                s.hist = ShearHistory::default();
+                s.force = PairForce::default();
+            } else {
+                s.has_plane = true;
+            }
+        });
+        let t1 = std::time::Instant::now();
+        let lk = law_constants(model);
+        let law = params.law;
+        let pairs = &model.pairs;
+        self.slots.par_iter_mut().for_each(|s| {
+            if !s.has_plane {
+                return;
+            }
+            let a = &blocks[s.a as usize];
+            let (mb, mat_b) = side_b(bodies, s.b);
+            let props = pairs.get(a.material, mat_b);
+            s.force = law.pair_force(&s.geom, &side_of(a), &mb, props, &lk, &mut s.hist);
+        });
+        let t2 = std::time::Instant::now();
+        (t1 - t0, t2 - t1)
+    }
+
+    /// Step 12: the contact forces onto the blocks, in slot order (fixed, thread-independent).
+    /// Returns the work the moving planes did on the blocks over the step.
+    pub(super) fn apply_forces(&self, bodies: &mut Bodies, dt: f64) -> f64 {
+        let mut plane_work = 0.0;
+        for s in &self.slots {
+            if s.force.active_points == 0 {
+                continue;
+            }
+            let f = &s.force;
+            let a = &mut bodies.blocks[s.a as usize];
+            a.contact_force += f.force_a;
+            a.contact_moment += f.moment_a;
+            match s.b {
+                Other::Block(j) => {
+                    let b = &mut bodies.blocks[j as usize];
+                    b.contact_force -= f.force_a;
+                    b.contact_moment += f.moment_b;
+                }
+                Other::Plane(k) => {
+                    plane_work -= f.force_a.dot(&bodies.planes[k as usize].velocity) * dt;
+                }
+            }
+        }
+        plane_work
+    }
+
+    /// The real contacts with their forces, in (A, B) order; the per-point forces come from
+    /// the law that produced the pair's force ([`ContactLaw::point_forces`]).
+    pub(super) fn reports<'a>(
+        &'a self,
+        bodies: &'a Bodies,
+        model: &'a Model,
+    ) -> impl Iterator<Item = ContactReport> + 'a {
+        let lk = law_constants(model);
+        self.slots.iter().filter(|s| s.touching()).map(move |s| {
+            let a = &bodies.blocks[s.a as usize];
+            let (mb, mat_b) = side_b(bodies, s.b);
+            let props = model.pairs.get(a.material, mat_b);
+            let point_forces =
+                model
+                    .params
+                    .law
+                    .point_forces(&s.geom, &side_of(a), &mb, props, &lk, &s.hist);
+            ContactReport {
+                a: s.a as usize,
+                b: s.b,
+                plane: s.geom.plane,
+                gap: s.geom.gap,
+                points: s.geom.points.to_vec(),
+                point_forces,
+                normal_sum: s.force.normal_sum,
+                shear: s.hist.shear,
+                slipped: s.hist.slipped,
+                force_a: s.force.force_a,
+            }
+        })
+    }
+
+    /// Number of pairs in real contact.
+    pub fn contact_count(&self) -> usize {
+        self.slots.iter().filter(|s| s.touching()).count()
+    }
+
+    /// Bytes held by the slots and by the neighbour-search scratch.
+    pub(super) fn memory(&self) -> (usize, usize) {
+        use std::mem::size_of;
+        let s = &self.scratch;
+        (
+            self.slots.capacity() * size_of::<PairSlot>(),
+            s.centres.capacity() * 24
+                + s.radii.capacity() * 8
+                + s.keys.capacity() * size_of::<(u32, Other)>()
+                + s.block_pairs.capacity() * 8
+                + s.grid.memory_bytes(),
+        )
+    }
+}
