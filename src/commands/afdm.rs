@@ -51,17 +51,19 @@ impl Command for Afdm {
     /// AFDM).
     fn apply(&self, s: &mut Session) -> Result<(), RunError> {
         let n = s.world("AFDM")?.blocks().len();
+        let mut add = Vec::new();
         for r in &self.records {
             let block = Session::index("AFDM", "block", r.block.value, n)?;
             let cycle = u64::try_from(r.cycle.value)
                 .map_err(|_| RunError::cmd("AFDM", "the cycle must not be negative"))?;
             let [x, y, z] = super::v3(&r.force);
-            s.state.replace_loads.push(super::session::ForceReplace {
+            add.push(crate::engine::ForceReplace {
                 block,
                 cycle,
                 force: crate::geom::Vec3::new(x, y, z),
             });
         }
+        s.world("AFDM")?.add_force_replacements(&add);
         s.log(
             "AFDM",
             &format!("{} force replacements scheduled", self.records.len()),

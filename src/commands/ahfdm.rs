@@ -64,12 +64,13 @@ impl Command for Ahfdm {
     /// cycle)DT)) (facts §2 AHFDM).
     fn apply(&self, s: &mut Session) -> Result<(), RunError> {
         let n = s.world("AHFDM")?.blocks().len();
+        let mut add = Vec::new();
         for r in &self.records {
             let block = Session::index("AHFDM", "block", r.block.value, n)?;
             let cycle = u64::try_from(r.cycle.value)
                 .map_err(|_| RunError::cmd("AHFDM", "the cycle must not be negative"))?;
             let [x, y, z] = super::v3(&r.dir);
-            s.state.harmonic_loads.push(super::session::HarmonicForce {
+            add.push(crate::engine::HarmonicForce {
                 block,
                 cycle,
                 f0: r.f0.value,
@@ -78,6 +79,7 @@ impl Command for Ahfdm {
                 dir: crate::geom::Vec3::new(x, y, z),
             });
         }
+        s.world("AHFDM")?.add_harmonic_forces(&add);
         s.log(
             "AHFDM",
             &format!("{} harmonic forces scheduled", self.records.len()),

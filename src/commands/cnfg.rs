@@ -8,6 +8,9 @@ use crate::contact::CpMethod;
 use crate::deck::{DeckWriter, PResult, Reader, Spanned};
 
 /// The CNFG keywords, in the original's spelling.
+/// The capacities of the original when CNFG gives none: blocks, masters, boundaries.
+pub const DEFAULT_CAPACITY: (usize, usize, usize) = (50_000, 100, 20);
+
 pub const KEYWORDS: [&str; 5] = [
     "MAXBLOCKNUM",
     "MAXMASTERNUM",
@@ -94,9 +97,18 @@ impl Command for Cnfg {
         for e in &self.entries {
             let cap = |v: &Spanned<i64>| usize::try_from(v.value).unwrap_or(0);
             match e {
-                CnfgEntry::MaxBlockNum(v) => s.state.capacity.0 = cap(v),
-                CnfgEntry::MaxMasterNum(v) => s.state.capacity.1 = cap(v),
-                CnfgEntry::MaxBoundaryNum(v) => s.state.capacity.2 = cap(v),
+                CnfgEntry::MaxBlockNum(v) => {
+                    s.state.capacity.0 = cap(v);
+                    s.state.capacity_given = Some((0, cap(v)));
+                }
+                CnfgEntry::MaxMasterNum(v) => {
+                    s.state.capacity.1 = cap(v);
+                    s.state.capacity_given = Some((1, cap(v)));
+                }
+                CnfgEntry::MaxBoundaryNum(v) => {
+                    s.state.capacity.2 = cap(v);
+                    s.state.capacity_given = Some((2, cap(v)));
+                }
                 CnfgEntry::CpMethod(_) | CnfgEntry::ProblemDimension(_) => {}
             }
         }

@@ -209,7 +209,7 @@ impl Default for DeckState {
             block_nc: Vec::new(),
             masters: None,
             boundaries: None,
-            capacity: (50_000, 100, 20),
+            capacity: cnfg::DEFAULT_CAPACITY,
             wrote_zero: false,
             runs: Vec::new(),
             generated: 0,
@@ -238,7 +238,7 @@ impl DeckState {
             || self
                 .runs
                 .iter()
-                .any(|&(c, k)| n > 0 && k > 0 && n <= c && n.is_multiple_of(k))
+                .any(|&(c, k)| n <= c && runn::restart_due(k, n))
     }
 
     /// The restart suffixes this stage writes, for messages (at most a few).

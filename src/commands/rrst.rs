@@ -63,15 +63,16 @@ impl Command for Rrst {
         w.set_model_choices(s.state.cp_method, s.state.two_d);
         s.state.gradation = p.state.gradation;
         s.state.origin = p.state.origin;
-        let cnfg = s.state.capacity;
-        let default = (50_000, 100, 20);
-        let file = p.state.capacity;
-        // A CNFG size given in this stage wins over the file's (facts §2 CNFG).
-        s.state.capacity = (
-            if cnfg.0 != default.0 { cnfg.0 } else { file.0 },
-            if cnfg.1 != default.1 { cnfg.1 } else { file.1 },
-            if cnfg.2 != default.2 { cnfg.2 } else { file.2 },
-        );
+        // The file's capacities, but for the last CNFG size keyword of this stage, which wins
+        // (facts §2 CNFG: the original remembers only that one).
+        let mut cap = p.state.capacity;
+        match s.state.capacity_given {
+            Some((0, v)) => cap.0 = v,
+            Some((1, v)) => cap.1 = v,
+            Some((_, v)) => cap.2 = v,
+            None => {}
+        }
+        s.state.capacity = cap;
         let weight: f64 = w
             .blocks()
             .iter()

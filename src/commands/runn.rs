@@ -18,13 +18,11 @@ pub struct Runn {
     pub nrestart: Spanned<i64>,
 }
 
-impl Runn {
-    /// The restart suffixes this RUNN writes: NRESTART, 2·NRESTART, ... up to NCYCLE.
-    pub fn restart_cycles(&self) -> impl Iterator<Item = u64> {
-        let n = self.ncycle.value.max(0) as u64;
-        let k = self.nrestart.value.max(1) as u64;
-        (1..=n / k).map(move |i| i * k)
-    }
+/// Whether a RUNN with this NRESTART writes the restart `<base>_<c1>` after its cycle `c1`
+/// (1-based, at most NCYCLE): every NRESTART cycles; NRESTART 0 writes none (facts §2 RUNN).
+/// The one rule the run, the validation and the messages use.
+pub fn restart_due(nrestart: u64, c1: u64) -> bool {
+    nrestart > 0 && c1 > 0 && c1.is_multiple_of(nrestart)
 }
 
 fn parse(r: &mut Reader<'_>, _cx: &ParseCx<'_>) -> PResult<Box<dyn Command>> {
@@ -85,7 +83,6 @@ impl Command for Runn {
             b
         });
         for c in start..n {
-            s.apply_session_loads(c);
             let w = s.world("RUNN")?;
             w.step()?;
             let dt = w.dt();
@@ -121,7 +118,7 @@ impl Command for Runn {
                 }
                 s.extra_on_print(&snap)?;
             }
-            if due(nrestart, c1) {
+            if restart_due(nrestart, c1) {
                 s.state.pos.cycle_in_runn = c1;
                 s.state.pos.command_done = false;
                 let name = format!("{}_{c1}", s.state.restart_base);

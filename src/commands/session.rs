@@ -7,6 +7,7 @@
 
 use crate::engine::World;
 use crate::engine::body::Other;
+pub use crate::engine::{ForceReplace, HarmonicForce};
 use crate::geom::Vec3;
 use crate::io::outputs::{OutputOptions, RunOutputs};
 use crate::io::restart::{self, DeckPosition, RestartHeader};
@@ -127,34 +128,6 @@ impl RunSettings {
     }
 }
 
-/// AFDM: at `cycle` the block's constant force is replaced by `force` (facts §2, liwei).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct ForceReplace {
-    /// Block.
-    pub block: usize,
-    /// Cycle within the RUNN.
-    pub cycle: u64,
-    /// The new constant force.
-    pub force: Vec3,
-}
-
-/// AHFDM: from `cycle` on, the constant force is d·(F0 + A(1 − cos 2πf(c − cycle)DT)).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct HarmonicForce {
-    /// Block.
-    pub block: usize,
-    /// First cycle (within the RUNN).
-    pub cycle: u64,
-    /// F0 (N).
-    pub f0: f64,
-    /// A (N).
-    pub amplitude: f64,
-    /// f (Hz).
-    pub freq: f64,
-    /// d (not normalised).
-    pub dir: Vec3,
-}
-
 /// An appended text file of the run folder (OTPC, OTSC) with its length at the last restart.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ExtraFile {
@@ -190,13 +163,19 @@ pub struct SessionState {
     pub nind: Vec<(usize, usize)>,
     /// CNFG capacities: blocks, masters, boundaries.
     pub capacity: (usize, usize, usize),
+    /// The last CNFG size keyword of this stage (0 blocks, 1 masters, 2 boundaries) and its
+    /// value: the one capacity RRST takes in place of the restart file's (facts §2 CNFG). Only
+    /// meaningful before RRST in the same process, so restarts do not carry it.
+    #[serde(skip)]
+    pub capacity_given: Option<(usize, usize)>,
     /// CNFG PROBLEMDIMENSION 2D given before INIT/RRST (facts §4.8).
     pub two_d: bool,
     /// CNFG CP_METHOD given before INIT/RRST.
     pub cp_method: Option<crate::contact::CpMethod>,
-    /// AFDM requests.
+    /// AFDM requests: restart layout only (the world owns and applies them; copied from it at
+    /// each restart written, moved into it at resume).
     pub replace_loads: Vec<ForceReplace>,
-    /// AHFDM requests.
+    /// AHFDM requests: restart layout only, as `replace_loads`.
     pub harmonic_loads: Vec<HarmonicForce>,
     /// OTPC file.
     pub otpc: Option<ExtraFile>,
@@ -213,6 +192,20 @@ pub struct RestartPayload {
     pub world: Option<World>,
     /// The interpreter state.
     pub state: SessionState,
+}
+
+impl RestartPayload {
+    /// The world and state of a continuation of the same process (`bloks3d resume`): the AFDM
+    /// and AHFDM requests go back into the world that applies them, and its derived data is
+    /// rebuilt.
+    pub fn into_continuation(self) -> (Option<World>, SessionState) {
+        let RestartPayload { mut world, state } = self;
+        if let Some(w) = &mut world {
+            w.refresh_derived();
+            w.set_force_schedule(state.replace_loads.clone(), state.harmonic_loads.clone());
+        }
+        (world, state)
+    }
 }
 
 /// The session: what every command acts on.
@@ -291,6 +284,21 @@ pub enum Progress {
     Quiet,
 }
 
+impl SessionState {
+    /// A fresh process of the original (a new stage of a deck): nothing carries over but the
+    /// settings, the RNG, the run folder's clock and files, and the restart base.
+    pub fn fresh_process(&mut self) {
+        self.capacity = super::cnfg::DEFAULT_CAPACITY;
+        self.capacity_given = None;
+        self.two_d = false;
+        self.cp_method = None;
+        self.replace_loads.clear();
+        self.harmonic_loads.clear();
+        self.origin.clear();
+        self.nind.clear();
+    }
+}
+
 impl Session {
     /// A new session for `settings`.
     pub fn new(settings: RunSettings, deck_dir: PathBuf, progress: Progress) -> Session {
@@ -308,7 +316,8 @@ impl Session {
                 origin: Vec::new(),
                 gradation: Vec::new(),
                 nind: Vec::new(),
-                capacity: (50_000, 100, 20),
+                capacity: super::cnfg::DEFAULT_CAPACITY,
+                capacity_given: None,
                 two_d: false,
                 cp_method: None,
                 replace_loads: Vec::new(),
@@ -408,6 +417,11 @@ impl Session {
                 (f.path.clone(), len)
             })
             .collect();
+        if let Some(w) = &self.world {
+            let (replace, harmonic) = w.force_schedule();
+            self.state.replace_loads = replace.to_vec();
+            self.state.harmonic_loads = harmonic.to_vec();
+        }
         let header = self.header();
         let payload = RestartPayloadRef {
             world: self.world.as_ref(),
@@ -703,28 +717,5 @@ impl Session {
             ));
         }
         Ok(())
-    }
-}
-
-impl Session {
-    /// The liwei loads due at cycle `c` of a RUNN (facts §4.2 step 1): AFDM replaces the
-    /// constant force at its cycle; AHFDM sets it to d·(F0 + A(1 − cos 2πf(c − cycle)DT)) from
-    /// its cycle on.
-    pub fn apply_session_loads(&mut self, c: u64) {
-        let Some(w) = &mut self.world else { return };
-        let dt = w.dt();
-        for l in &self.state.replace_loads {
-            if l.cycle == c {
-                w.set_constant_force(l.block, l.force);
-            }
-        }
-        for h in &self.state.harmonic_loads {
-            if c >= h.cycle {
-                let t = (c - h.cycle) as f64 * dt;
-                let f =
-                    h.f0 + h.amplitude * (1.0 - (2.0 * std::f64::consts::PI * h.freq * t).cos());
-                w.set_constant_force(h.block, h.dir * f);
-            }
-        }
     }
 }

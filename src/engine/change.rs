@@ -10,7 +10,7 @@ use super::params::{
     ContactSpec, Material, MaterialSpec, PairProps, PairTable, contact_tolerance, time_step,
 };
 use super::plane::PlaneBc;
-use super::world::{ScheduledLoad, World};
+use super::world::{ForceReplace, HarmonicForce, ScheduledLoad, World};
 use crate::geom::Vec3;
 
 impl World {
@@ -295,11 +295,20 @@ impl World {
         self.loads.push(load);
     }
 
-    /// AFDM / AHFDM: sets block `i`'s constant force (replacing m·g and AFRC additions).
-    pub fn set_constant_force(&mut self, i: usize, force: Vec3) {
-        if let Some(b) = self.bodies.blocks.get_mut(i) {
-            b.const_force = force;
-        }
+    /// AFDM: more force replacements (each at its cycle of every RUNN, cycle step 1).
+    pub fn add_force_replacements(&mut self, r: &[ForceReplace]) {
+        self.force_replacements.extend_from_slice(r);
+    }
+
+    /// AHFDM: more harmonic forces (from their cycle on in every RUNN, cycle step 1).
+    pub fn add_harmonic_forces(&mut self, h: &[HarmonicForce]) {
+        self.harmonic_forces.extend_from_slice(h);
+    }
+
+    /// The AFDM and AHFDM requests of a restart being continued (`bloks3d resume`).
+    pub fn set_force_schedule(&mut self, r: Vec<ForceReplace>, h: Vec<HarmonicForce>) {
+        self.force_replacements = r;
+        self.harmonic_forces = h;
     }
 
     /// Sets a block's velocity and angular velocity (initial conditions of a test or a

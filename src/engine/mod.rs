@@ -62,4 +62,6 @@ pub use params::{
     PairTable, Params,
 };
 pub use plane::{Plane, PlaneBc, PlaneMotionKind};
-pub use world::{BlockSpec, Elimination, ScheduledLoad, StepTimings, World};
+pub use world::{
+    BlockSpec, Elimination, ForceReplace, HarmonicForce, ScheduledLoad, StepTimings, World,
+};

@@ -7,14 +7,33 @@ use super::error::EngineError;
 use super::guard;
 use super::integrate::{StepConstants, integrate_block};
 use super::params::Model;
-use super::world::{Elimination, ScheduledLoad, World};
+use super::world::{Elimination, World};
 use crate::geom::Vec3;
 use rayon::prelude::*;
 
-/// Step 1: the AFRC request due at cycle `c` is added permanently to its block's constant
-/// force or moment.
-fn apply_scheduled_loads(loads: &[ScheduledLoad], bodies: &mut Bodies, c: u64) {
-    for l in loads {
+/// Step 1: the loads due at cycle `c` of the RUNN, in this order: AFDM replaces the block's
+/// constant force at its cycle; AHFDM sets it to d·(F0 + A(1 − cos 2πf(c − cycle)DT)) from its
+/// cycle on; the AFRC request is added permanently to the constant force or moment.
+fn apply_scheduled_loads(w: &mut World, c: u64) {
+    let dt = w.model.params.consts.dt;
+    let bodies = &mut w.bodies;
+    for l in &w.force_replacements {
+        if l.cycle == c
+            && let Some(b) = bodies.blocks.get_mut(l.block)
+        {
+            b.const_force = l.force;
+        }
+    }
+    for h in &w.harmonic_forces {
+        if c >= h.cycle
+            && let Some(b) = bodies.blocks.get_mut(h.block)
+        {
+            let t = (c - h.cycle) as f64 * dt;
+            let f = h.f0 + h.amplitude * (1.0 - (2.0 * std::f64::consts::PI * h.freq * t).cos());
+            b.const_force = h.dir * f;
+        }
+    }
+    for l in &w.loads {
         if l.cycle == c
             && let Some(b) = bodies.blocks.get_mut(l.block)
         {
@@ -85,10 +104,10 @@ impl World {
     pub fn step(&mut self) -> Result<(), EngineError> {
         let t_start = std::time::Instant::now();
         let c = self.clock.cycle;
+        // 1. Scheduled loads.
+        apply_scheduled_loads(self, c);
         let k = &self.model.params.consts;
         let dt = k.dt;
-        // 1. Scheduled loads.
-        apply_scheduled_loads(&self.loads, &mut self.bodies, c);
         // 2. Time.
         self.clock.time += dt;
         let t_int = std::time::Instant::now();

@@ -51,6 +51,34 @@ pub struct Elimination {
     pub position: Vec3,
 }
 
+/// AFDM: at `cycle` the block's constant force is replaced by `force` (facts §2, liwei).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ForceReplace {
+    /// Block.
+    pub block: usize,
+    /// Cycle within the RUNN.
+    pub cycle: u64,
+    /// The new constant force.
+    pub force: Vec3,
+}
+
+/// AHFDM: from `cycle` on, the constant force is d·(F0 + A(1 − cos 2πf(c − cycle)DT)).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct HarmonicForce {
+    /// Block.
+    pub block: usize,
+    /// First cycle (within the RUNN).
+    pub cycle: u64,
+    /// F0 (N).
+    pub f0: f64,
+    /// A (N).
+    pub amplitude: f64,
+    /// f (Hz).
+    pub freq: f64,
+    /// d (not normalised).
+    pub dir: Vec3,
+}
+
 /// Description of a block to add.
 #[derive(Clone, Debug)]
 pub struct BlockSpec {
@@ -121,6 +149,10 @@ pub struct World {
     pub(super) contacts: Contacts,
     /// AFRC requests (kept after use, as the original keeps its one request).
     pub(super) loads: Vec<ScheduledLoad>,
+    /// AFDM requests (not in the world's restart layout: see `commands::session`).
+    pub(super) force_replacements: Vec<ForceReplace>,
+    /// AHFDM requests (as `force_replacements`).
+    pub(super) harmonic_forces: Vec<HarmonicForce>,
     pub(super) eliminations: Vec<Elimination>,
     pub(super) clock: Clock,
     /// Energy guard: reference total energy and work put in since.
@@ -220,6 +252,8 @@ impl<'de> Deserialize<'de> for World {
                 scratch: Default::default(),
             },
             loads: r.loads,
+            force_replacements: Vec::new(),
+            harmonic_forces: Vec::new(),
             eliminations: r.eliminations,
             clock: Clock {
                 cycle: r.cycle,
@@ -299,6 +333,8 @@ impl World {
                 ..Default::default()
             },
             loads: Vec::new(),
+            force_replacements: Vec::new(),
+            harmonic_forces: Vec::new(),
             eliminations: Vec::new(),
             clock: Clock::default(),
             energy: Default::default(),
@@ -558,6 +594,11 @@ impl World {
     /// Whether the two materials are skipped (SKCT).
     pub fn is_skipped(&self, ma: usize, mb: usize) -> bool {
         self.contacts.is_skipped(ma, mb)
+    }
+
+    /// The AFDM and AHFDM requests.
+    pub fn force_schedule(&self) -> (&[ForceReplace], &[HarmonicForce]) {
+        (&self.force_replacements, &self.harmonic_forces)
     }
 
     /// Eliminations so far.

@@ -141,7 +141,7 @@ pub fn resume(
 ) -> Result<Finished, InterpError> {
     let (header, payload): (_, RestartPayload) =
         restart::read(restart_path).map_err(|e| InterpError::Setup(e.to_string()))?;
-    let mut state = payload.state;
+    let (world, mut state) = payload.into_continuation();
     if let Some(d) = deck {
         state.settings.deck_path = d.to_path_buf();
     }
@@ -156,10 +156,7 @@ pub fn resume(
     let mut s = Session::new(state.settings.clone(), deck_dir, ctl.progress);
     s.state = state;
     s.stop_after_cycles = ctl.stop_after_cycles;
-    s.world = payload.world;
-    if let Some(w) = &mut s.world {
-        w.refresh_derived();
-    }
+    s.world = world;
     let out = s.state.settings.out.clone();
     // Cut the OTPC/OTSC files back to where the restart was written.
     for (p, len) in &s.state.extra_lengths {
@@ -205,12 +202,7 @@ fn drive(
         if !continuing {
             // A fresh process of the original: nothing carries over but the run folder.
             s.world = None;
-            s.state.capacity = (50_000, 100, 20);
-            s.state.cp_method = None;
-            s.state.replace_loads.clear();
-            s.state.harmonic_loads.clear();
-            s.state.origin.clear();
-            s.state.nind.clear();
+            s.state.fresh_process();
         }
         s.state.restart_base = stage.restart_base.clone();
         let first = if continuing {
