@@ -450,6 +450,29 @@ impl Command for Genb {
                             );
                         }
                     }
+                    let indices_ok = b
+                        .faces
+                        .iter()
+                        .flatten()
+                        .all(|i| i.value >= 0 && (i.value as usize) < nc);
+                    if nc >= 4 && nf >= 4 && indices_ok && b.faces.iter().all(|f| f.len() >= 3) {
+                        let corners: Vec<crate::geom::Vec3> =
+                            b.corners.iter().map(|c| super::v3(c).into()).collect();
+                        let faces: Vec<Vec<usize>> = b
+                            .faces
+                            .iter()
+                            .map(|f| f.iter().map(|i| i.value as usize).collect())
+                            .collect();
+                        if let Some(why) = crate::geom::validity::shape_defect(&corners, &faces) {
+                            cx.error_help(
+                                b.jflag.span,
+                                "shape",
+                                why,
+                                "the engine takes convex polyhedra with planar faces and \
+                                 distinct corners (docs/deck-format.md, GENB)",
+                            );
+                        }
+                    }
                 }
             }
         }

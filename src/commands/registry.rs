@@ -784,6 +784,7 @@ pub fn check(src: &SourceFile, opts: &ParseOptions) -> Checked {
     let (listing, mut diags) = parse(src, opts);
     let (vd, summaries) = validate(&listing);
     diags.extend(vd);
+    crate::deck::hygiene::review(src, &mut diags);
     diags.sort_by_key(|d| (d.span.start, d.severity));
     Checked {
         listing,

@@ -392,13 +392,12 @@ impl Session {
         cands.into_iter().find(|p| p.is_file())
     }
 
-    /// Writes the restart `path` (a name inside OUT, or a path) with the present state.
+    /// Writes the restart `name` (a plain name inside OUT) with the present state.
     pub fn write_restart(&mut self, name: &str) -> Result<PathBuf, RunError> {
-        let path = if Path::new(name).is_absolute() {
-            PathBuf::from(name)
-        } else {
-            self.out().join(name)
-        };
+        if let Some(why) = restart::plain_name_problem(name) {
+            return Err(RunError::cmd("restart", why));
+        }
+        let path = self.out().join(name);
         self.state.extra_lengths = [&self.state.otpc, &self.state.otsc]
             .into_iter()
             .flatten()

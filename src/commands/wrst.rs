@@ -30,8 +30,19 @@ impl Command for Wrst {
     fn name(&self) -> &'static str {
         "WRST"
     }
+    /// The name must be a plain file name inside OUT ([`plain_name_problem`]).
+    ///
+    /// [`plain_name_problem`]: crate::io::restart::plain_name_problem
     fn validate(&self, cx: &mut Validate<'_>) {
         cx.need_init();
+        if let Some(why) = crate::io::restart::plain_name_problem(&self.file.value) {
+            cx.error_help(
+                self.file.span,
+                "file",
+                why,
+                "WRST writes into the run folder (--out); give a name such as 'rst_final'",
+            );
+        }
     }
     fn track(&self, _st: &mut DeckState) {}
     fn fmt_records(&self, w: &mut DeckWriter) {

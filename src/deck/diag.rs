@@ -1,5 +1,5 @@
-//! Diagnostics: what went wrong, where, and what to do about it. Rendered with miette
-//! (source snippet with a caret) under a `file:line:column: severity: message` headline.
+//! Diagnostics: what went wrong, where, and what to do about it. Rendered as a
+//! `file:line:column: severity: message` headline over the source line with a caret.
 
 use super::{SourceFile, Span};
 use std::fmt;
@@ -43,6 +43,8 @@ pub struct Diag {
     pub command: Option<String>,
     /// The field the diagnostic is about, if any (`Ks`).
     pub field: Option<String>,
+    /// A machine-readable kind, where one is needed (e.g. [`super::hygiene::SPLIT_NUMBER`]).
+    pub code: Option<&'static str>,
 }
 
 impl Diag {
@@ -55,6 +57,7 @@ impl Diag {
             help: None,
             command: None,
             field: None,
+            code: None,
         }
     }
     /// An error at `span`.
@@ -96,6 +99,11 @@ impl Diag {
         self.field = Some(field.into());
         self
     }
+    /// Sets the machine-readable kind.
+    pub fn with_code(mut self, code: &'static str) -> Self {
+        self.code = Some(code);
+        self
+    }
     /// True for an error.
     pub fn is_error(&self) -> bool {
         self.severity == Severity::Error
@@ -111,29 +119,60 @@ impl Diag {
         )
     }
 
-    /// The headline, then a miette snippet with a caret, the label and the hint.
+    /// The headline, then the source line (cut to [`SNIPPET_WIDTH`] characters around the
+    /// caret), a caret line with the label, and the hint: the message is said once.
     pub fn render(&self, src: &SourceFile, color: bool) -> String {
-        let theme = if color {
-            miette::GraphicalTheme::unicode()
-        } else {
-            miette::GraphicalTheme::unicode_nocolor()
+        let (line, col) = src.line_col(self.span.start);
+        let text: Vec<char> = src.line_text(line).chars().collect();
+        let caret_len = src
+            .text
+            .get(self.span.start..self.span.end.max(self.span.start))
+            .map_or(1, |t| t.chars().take_while(|&c| c != '\n').count().max(1));
+        let c0 = col - 1;
+        let from = c0.saturating_sub(SNIPPET_WIDTH / 4);
+        let to = (from + SNIPPET_WIDTH).min(text.len());
+        let mut shown: String = text[from.min(to)..to]
+            .iter()
+            .map(|&c| if c.is_control() { ' ' } else { c })
+            .collect();
+        if from > 0 {
+            shown.insert(0, '…');
+        }
+        if to < text.len() {
+            shown.push('…');
+        }
+        let pad = c0 - from.min(c0) + usize::from(from > 0);
+        let carets = caret_len.min(SNIPPET_WIDTH.saturating_sub(pad).max(1));
+        let num = line.to_string();
+        let gutter = " ".repeat(num.len());
+        let (on, off) = match (color, self.severity) {
+            (false, _) => ("", ""),
+            (true, Severity::Error) => ("\x1b[1;31m", "\x1b[0m"),
+            (true, Severity::Warning) => ("\x1b[1;33m", "\x1b[0m"),
+            (true, Severity::Note) => ("\x1b[1;36m", "\x1b[0m"),
         };
-        let handler = miette::GraphicalReportHandler::new_themed(theme)
-            .with_context_lines(1)
-            .with_width(100);
-        let shown = Shown {
-            diag: self,
-            src: miette::NamedSource::new(&src.name, src.text.clone()),
-        };
-        let mut out = String::new();
-        out.push_str(&self.headline(src));
+        let mut out = self.headline(src);
         out.push('\n');
-        if handler.render_report(&mut out, &shown).is_err() {
-            out.push_str(&self.message);
+        out.push_str(&format!(" {num} | {shown}\n"));
+        out.push_str(&format!(
+            " {gutter} | {}{on}{}{off}",
+            " ".repeat(pad),
+            "^".repeat(carets)
+        ));
+        if let Some(l) = &self.label {
+            out.push(' ');
+            out.push_str(l);
+        }
+        out.push('\n');
+        if let Some(h) = &self.help {
+            out.push_str(&format!(" {gutter} = help: {h}\n"));
         }
         out
     }
 }
+
+/// Characters of the source line a rendered diagnostic shows.
+pub const SNIPPET_WIDTH: usize = 100;
 
 /// Renders every diagnostic, errors and warnings in source order.
 pub fn render_all(diags: &[Diag], src: &SourceFile, color: bool) -> String {
@@ -144,51 +183,4 @@ pub fn render_all(diags: &[Diag], src: &SourceFile, color: bool) -> String {
         .map(|d| d.render(src, color))
         .collect::<Vec<_>>()
         .join("\n")
-}
-
-struct Shown<'a> {
-    diag: &'a Diag,
-    src: miette::NamedSource<std::sync::Arc<str>>,
-}
-
-impl fmt::Debug for Shown<'_> {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.diag.message)
-    }
-}
-impl fmt::Display for Shown<'_> {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.diag.message)
-    }
-}
-impl std::error::Error for Shown<'_> {}
-
-impl miette::Diagnostic for Shown<'_> {
-    fn severity(&self) -> Option<miette::Severity> {
-        Some(match self.diag.severity {
-            Severity::Error => miette::Severity::Error,
-            Severity::Warning => miette::Severity::Warning,
-            Severity::Note => miette::Severity::Advice,
-        })
-    }
-    fn help<'b>(&'b self) -> Option<Box<dyn fmt::Display + 'b>> {
-        self.diag
-            .help
-            .as_ref()
-            .map(|h| Box::new(h) as Box<dyn fmt::Display>)
-    }
-    fn source_code(&self) -> Option<&dyn miette::SourceCode> {
-        Some(&self.src)
-    }
-    fn labels(&self) -> Option<Box<dyn Iterator<Item = miette::LabeledSpan> + '_>> {
-        let s = self.diag.span;
-        let label = self
-            .diag
-            .label
-            .clone()
-            .unwrap_or_else(|| "here".to_string());
-        Some(Box::new(std::iter::once(
-            miette::LabeledSpan::new_with_span(Some(label), (s.start, s.len())),
-        )))
-    }
 }

@@ -12,6 +12,7 @@
 //! - every number form of a C or Fortran deck: `1e6`, `1.0E+06`, `1.0D+06`, `.5`, `-0.`, `+3`.
 
 pub mod diag;
+pub mod hygiene;
 pub mod number;
 pub mod reader;
 pub mod writer;
@@ -94,6 +95,17 @@ impl<T: fmt::Display> fmt::Display for Spanned<T> {
     }
 }
 
+/// `text` cut to at most `max` characters for a message: a longer text keeps its first
+/// `max` characters and says how long it was (a 100,000-digit token stays one short line).
+pub fn shorten(text: &str, max: usize) -> std::borrow::Cow<'_, str> {
+    let n = text.chars().count();
+    if n <= max {
+        return std::borrow::Cow::Borrowed(text);
+    }
+    let head: String = text.chars().take(max).collect();
+    std::borrow::Cow::Owned(format!("{head}… ({n} characters)"))
+}
+
 /// A deck file: its name (as given on the command line) and its text.
 #[derive(Clone, Debug)]
 pub struct SourceFile {
@@ -106,8 +118,12 @@ pub struct SourceFile {
 
 impl SourceFile {
     /// A source from a name and its text.
+    /// A leading UTF-8 byte order mark is dropped (editors on Windows write one).
     pub fn new(name: impl Into<String>, text: impl Into<Arc<str>>) -> Self {
-        let text: Arc<str> = text.into();
+        let mut text: Arc<str> = text.into();
+        if let Some(t) = text.strip_prefix('\u{feff}') {
+            text = Arc::from(t);
+        }
         let mut line_starts = vec![0];
         line_starts.extend(text.match_indices('\n').map(|(i, _)| i + 1));
         SourceFile {

@@ -135,6 +135,12 @@ impl<'a> Reader<'a> {
         }
         Box::new(d)
     }
+    /// Marks the last warning as a split number ([`super::hygiene::SPLIT_NUMBER`]).
+    fn mark_split_number(&mut self) {
+        if let Some(d) = self.warnings.last_mut() {
+            d.code = Some(super::hygiene::SPLIT_NUMBER);
+        }
+    }
     /// A warning at `span` whose message starts with the command and record.
     pub fn warn(&mut self, span: Span, message: impl AsRef<str>) {
         let mut d = Diag::warning(span, format!("{}{}", self.prefix(), message.as_ref()));
@@ -318,6 +324,7 @@ impl<'a> Reader<'a> {
                             &tok[len..]
                         ),
                     );
+                    self.mark_split_number();
                 }
                 Ok(Spanned::new(v, s))
             }
@@ -367,6 +374,7 @@ impl<'a> Reader<'a> {
                             &tok[len..]
                         ),
                     );
+                    self.mark_split_number();
                 }
                 Ok(Spanned::new(v, s))
             }

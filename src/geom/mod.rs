@@ -5,6 +5,7 @@ pub mod hull;
 pub mod mass;
 pub mod parry_conv;
 pub mod polyhedron;
+pub mod validity;
 
 pub use polyhedron::Polyhedron;
 

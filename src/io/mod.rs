@@ -1,10 +1,12 @@
 //! Restarts (bincode, one module), outputs (CSV, VTK, the original's files), golden comparison.
 
 pub mod csv_out;
+pub mod budget;
 pub mod golden;
 pub mod legacy;
 pub mod outputs;
 pub mod restart;
+pub mod runlock;
 pub mod runlog;
 pub mod shear;
 pub mod snapshot;

@@ -206,6 +206,27 @@ pub fn encode<P: Serialize>(
     Ok(out)
 }
 
+/// Why `name` is not a plain restart name inside the run folder (`None` when it is one): a
+/// restart name has no folder part (`/`, `\\`), is not `.` or `..`, does not start with `.`
+/// (reserved for the run folder's lock and temporary files) and is not empty.
+pub fn plain_name_problem(name: &str) -> Option<String> {
+    if name.is_empty() {
+        Some("a restart name is empty".into())
+    } else if name.contains(['/', '\\', '\0']) {
+        Some(format!(
+            "'{}' has a folder part: restart names are plain file names inside the run folder",
+            crate::deck::shorten(name, 60)
+        ))
+    } else if name.starts_with('.') {
+        Some(format!(
+            "'{}' starts with '.': such names are reserved for the run folder's own files",
+            crate::deck::shorten(name, 60)
+        ))
+    } else {
+        None
+    }
+}
+
 /// Writes a restart file safely (temporary file, fsync, rename, fsync of the folder).
 pub fn write<P: Serialize>(
     path: &Path,

@@ -182,7 +182,9 @@ impl Library {
             r.skip_comments();
             let caption = r.caption(&format!("the caption of master prototype {m}"))?;
             r.skip_comments();
+            let at = r.here();
             let nslave = r.usize_field("nslave (slave count)")?;
+            r.room(nslave, 12, &format!("master prototype {m}: nslave"), at)?;
             let nnode = r.usize_field("nnode (master node count)")?;
             r.discard_line();
             r.skip_comments();
@@ -355,6 +357,9 @@ fn check_topology(
     start: Pos,
     k: usize,
 ) -> Result<(), LibraryError> {
+    if let Some(why) = crate::geom::validity::shape_defect(&shape.corners, &shape.faces) {
+        return Err(r.err_at(start, format!("prototype {k}: {why}")));
+    }
     if let Some(ne) = nedgep
         && shape.edges.len() != ne
     {
@@ -429,18 +434,46 @@ fn check_topology(
 struct Reader<'a> {
     file: &'a str,
     lines: Vec<&'a str>,
+    /// Bytes from the start of each line to the end of the text.
+    suffix: Vec<usize>,
     line: usize,
     col: usize, // byte offset in the current line
 }
 
 impl<'a> Reader<'a> {
     fn new(file: &'a str, text: &'a str) -> Self {
+        let lines: Vec<&str> = text.lines().collect();
+        let mut suffix = vec![0; lines.len() + 1];
+        for i in (0..lines.len()).rev() {
+            suffix[i] = suffix[i + 1] + lines[i].len() + 1;
+        }
         Reader {
             file,
-            lines: text.lines().collect(),
+            lines,
+            suffix,
             line: 0,
             col: 0,
         }
+    }
+
+    /// Checks that `count` groups of at least `per` values each can still be in the file (a
+    /// value takes at least two bytes with its separator) before anything is allocated for
+    /// them: a count such as 99999999999 is an error, not an allocation failure.
+    fn room(&self, count: usize, per: usize, what: &str, pos: Pos) -> Result<(), LibraryError> {
+        let left = self
+            .suffix
+            .get(self.line)
+            .map_or(0, |&b| b.saturating_sub(self.col));
+        let most = left / 2;
+        if count.saturating_mul(per) > most {
+            return Err(self.err_at(
+                pos,
+                format!(
+                    "{what} is {count}, but the rest of the file holds at most {most} values                      ({per} per item needed)"
+                ),
+            ));
+        }
+        Ok(())
     }
 
     fn here(&mut self) -> Pos {
@@ -580,6 +613,9 @@ impl<'a> Reader<'a> {
                 ),
             ));
         }
+        let pos = (self.line + 1, 1);
+        self.room(ncp, 3, &format!("prototype {k}: the corner count"), pos)?;
+        self.room(nface, 4, &format!("prototype {k}: the face count"), pos)?;
         let mut corners = Vec::with_capacity(ncp);
         for c in 0..ncp {
             corners.push(self.vec3(&format!("corner {c} of prototype {k}"))?);
@@ -595,6 +631,7 @@ impl<'a> Reader<'a> {
                     format!("face {f} of prototype {k} needs at least 3 corners; found {cnt}"),
                 ));
             }
+            self.room(cnt, 1, &format!("the corner count of face {f}"), pos)?;
             let mut face = Vec::with_capacity(cnt);
             for _ in 0..cnt {
                 face.push(self.index(&format!("a corner of face {f}"), ncp)?);
@@ -604,7 +641,9 @@ impl<'a> Reader<'a> {
         }
         let mut neighbours = Vec::with_capacity(ncp);
         for c in 0..ncp {
+            let pos = self.here();
             let cnt = self.usize_field(&format!("the neighbour count of corner {c}"))?;
+            self.room(cnt, 1, &format!("the neighbour count of corner {c}"), pos)?;
             let mut nb = Vec::with_capacity(cnt);
             for _ in 0..cnt {
                 nb.push(self.index(&format!("a neighbour of corner {c}"), ncp)?);
