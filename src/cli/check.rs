@@ -20,6 +20,16 @@ pub struct Args {
     /// Show errors only (no warnings or notes).
     #[arg(long)]
     pub errors_only: bool,
+    /// The library, as `run --library` (default: the deck's `bloks3d-library` line, else as
+    /// `run`).
+    #[arg(long)]
+    pub library: Option<PathBuf>,
+    /// Accept a deck whose output is estimated beyond the limits (as `run`).
+    #[arg(long)]
+    pub allow_large_output: bool,
+    /// Estimate the output without the VTK series (as `run --no-vtk`).
+    #[arg(long)]
+    pub no_vtk: bool,
 }
 
 /// Reads a deck file; invalid UTF-8 is replaced (the original reads bytes).
@@ -62,8 +72,11 @@ pub fn run(args: Args) -> anyhow::Result<i32> {
         for s in &checked.summaries {
             println!("{}: {s}", src.name);
         }
-        let errors = checked.errors();
+        let mut errors = checked.errors();
         let warnings = checked.diags.len() - errors;
+        if errors == 0 {
+            errors += resources(path, &src, &checked.listing, &args);
+        }
         if errors > 0 {
             println!(
                 "{}: invalid: {errors} error(s), {warnings} warning(s) or note(s)",
@@ -79,4 +92,36 @@ pub fn run(args: Args) -> anyhow::Result<i32> {
         }
     }
     Ok(status)
+}
+
+/// What the deck needs beyond its text: the library it reads (error when missing), the memory
+/// of its largest stage and the output of each RUNN (error beyond the limits). Prints the
+/// estimates on stdout, the errors on stderr; returns the number of errors.
+fn resources(path: &Path, src: &SourceFile, listing: &registry::Listing, args: &Args) -> usize {
+    let mut errors = 0;
+    let library = args.library.clone().unwrap_or_else(|| {
+        super::run::deck_directives(path, &src.text)
+            .ok()
+            .and_then(|d| d.library)
+            .unwrap_or_else(|| super::run::default_library(path))
+    });
+    if let Some(p) = super::preflight::library_problem(listing, &library) {
+        eprintln!("{}: error: {p}", src.name);
+        errors += 1;
+    }
+    let b = crate::io::budget::estimate(listing, !args.no_vtk);
+    println!(
+        "{}: memory: about {} (largest stage)",
+        src.name,
+        crate::io::budget::human_bytes(b.memory)
+    );
+    for r in &b.runns {
+        println!("{}: {r}", src.name);
+    }
+    if let Some(p) = super::preflight::budget_problem(listing, !args.no_vtk, args.allow_large_output)
+    {
+        eprintln!("{}: error: {p}", src.name);
+        errors += 1;
+    }
+    errors
 }

@@ -9,6 +9,7 @@ pub mod golden;
 pub mod gradation;
 pub mod inspect;
 pub mod plot;
+pub mod preflight;
 pub mod resume;
 pub mod run;
 pub mod shape;

@@ -36,19 +36,29 @@ pub fn run(args: Args) -> anyhow::Result<i32> {
         progress: super::run::progress(args.quiet),
         stop_after_cycles: None,
     };
-    match interp::resume(
+    // The run folder the restart lies in (or --out): locked like a run's.
+    let out = args.out.clone().unwrap_or_else(|| {
+        args.restart
+            .parent()
+            .filter(|d| !d.as_os_str().is_empty())
+            .map_or_else(|| PathBuf::from("."), std::path::Path::to_path_buf)
+    });
+    let deck_for_lock = args.deck.clone().unwrap_or_else(|| args.restart.clone());
+    let held = match super::preflight::hold(&out, &deck_for_lock, false, false) {
+        Ok(h) => h,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return Ok(1);
+        }
+    };
+    if let Err(e) = crate::io::interrupt::install() {
+        eprintln!("warning: cannot handle SIGINT/SIGTERM: {e}");
+    }
+    let result = interp::resume(
         &args.restart,
         args.deck.as_deref(),
         args.out.as_deref(),
         &ctl,
-    ) {
-        Ok(f) => {
-            println!("state_hash: {}", f.state_hash);
-            Ok(0)
-        }
-        Err(e) => {
-            eprintln!("error: {e}");
-            Ok(1)
-        }
-    }
+    );
+    super::run::finish(&args.restart, &out, &held, result, true, false, &[])
 }

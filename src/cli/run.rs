@@ -3,6 +3,7 @@
 
 use crate::commands::Dialect;
 use crate::commands::session::{DEFAULT_SEED, Progress, RunSettings};
+use super::preflight;
 use crate::interp::{self, RunControl};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -48,6 +49,12 @@ pub struct Args {
     /// OUT/shear.csv (shear displacement, shear stress, normal stress) and OUT/shear.png.
     #[arg(long)]
     pub shear: Option<crate::io::shear::ShearBox>,
+    /// Run even when the deck's output is estimated beyond the limits (20,000 files or 20 GB).
+    #[arg(long)]
+    pub allow_large_output: bool,
+    /// Run into a folder that holds the results of another deck (they are replaced).
+    #[arg(long)]
+    pub reuse_out: bool,
 }
 
 /// The default library of a deck (see `--library`).
@@ -186,24 +193,105 @@ pub fn run(args: Args) -> anyhow::Result<i32> {
         stop_after_cycles: None,
     };
     let out = settings.out.clone();
-    match interp::run_deck(settings, &ctl) {
+    // Everything that can be known before the run folder is touched.
+    let listing = match interp::load_deck(&args.deck, args.dialect, std::io::stderr().is_terminal())
+    {
+        Ok(l) => l,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return Ok(if matches!(e, interp::InterpError::Read { .. }) { 2 } else { 1 });
+        }
+    };
+    let track = settings.track.clone();
+    let problem = preflight::library_problem(&listing, &settings.library)
+        .or_else(|| preflight::targets_problem(&listing, shear.as_ref(), &track))
+        .or_else(|| preflight::budget_problem(&listing, settings.vtk, args.allow_large_output));
+    if let Some(p) = problem {
+        eprintln!("error: {}: {p}; nothing was run", args.deck.display());
+        return Ok(1);
+    }
+    let held = match preflight::hold(&out, &args.deck, true, args.reuse_out) {
+        Ok(h) => h,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return Ok(1);
+        }
+    };
+    if !held.removed.is_empty() && !args.quiet {
+        eprintln!(
+            "{}: removed {} file(s) left by an interrupted write: {}",
+            out.display(),
+            held.removed.len(),
+            held.removed.join(", ")
+        );
+    }
+    if let Err(e) = crate::io::interrupt::install() {
+        eprintln!("warning: cannot handle SIGINT/SIGTERM: {e}");
+    }
+    let result = interp::run_deck(settings, &ctl);
+    finish(&args.deck, &out, &held, result, args.quiet, shear.is_some(), &track)
+}
+
+/// Reports the end of a run or resume: the summary, the state hash, the shear plot; an error
+/// also into `OUT/run.log`; an interrupted run says how to resume (exit 130 or 143).
+pub fn finish(
+    deck: &Path,
+    out: &Path,
+    held: &preflight::Held,
+    result: Result<interp::Finished, interp::InterpError>,
+    quiet: bool,
+    shear: bool,
+    track: &[usize],
+) -> anyhow::Result<i32> {
+    match result {
         Ok(f) => {
-            if !args.quiet {
+            if !quiet {
                 eprintln!(
                     "{}: done: {} cycles, {} blocks, outputs in {}",
-                    args.deck.display(),
+                    deck.display(),
                     f.cycles,
                     f.blocks,
                     out.display()
                 );
             }
             println!("state_hash: {}", f.state_hash);
-            if shear.is_some() {
-                shear_plot(&out)?;
+            if let Some(p) = preflight::tracked_rows_problem(out, track) {
+                held.log_fatal(&p);
+                eprintln!("error: {p}");
+                return Ok(1);
+            }
+            if shear && let Err(e) = shear_plot(out) {
+                held.log_fatal(&e.to_string());
+                eprintln!("error: {e}");
+                return Ok(1);
             }
             Ok(0)
         }
+        Err(interp::InterpError::Command { source, .. })
+            if matches!(*source, crate::commands::RunError::Interrupted { .. }) =>
+        {
+            let crate::commands::RunError::Interrupted {
+                signal,
+                cycle,
+                restart,
+            } = *source
+            else {
+                unreachable!("matched above")
+            };
+            let msg = format!(
+                "{}: interrupted by {} after cycle {cycle}; restart written: {}\nresume with: \
+                 bloks3d resume {}",
+                deck.display(),
+                crate::io::interrupt::name(signal),
+                restart.display(),
+                restart.display()
+            );
+            held.log_fatal(&msg);
+            eprintln!("{msg}");
+            Ok(crate::io::interrupt::exit_status(signal))
+        }
         Err(e) => {
+            held.log_fatal(&e.to_string());
             eprintln!("error: {e}");
             Ok(1)
         }

@@ -128,6 +128,29 @@ impl Command for Runn {
                 s.write_restart(&name)?;
                 s.force_means.reset();
             }
+            if let Some(signal) = crate::io::interrupt::pending() {
+                if let Some(b) = &bar {
+                    b.finish_and_clear();
+                }
+                s.state.pos.cycle_in_runn = c1;
+                s.state.pos.command_done = false;
+                let name = format!("{}_{c1}", s.state.restart_base);
+                let restart = s.write_restart(&name)?;
+                let cycle = s.state.out_cycle;
+                s.log(
+                    "RUNN",
+                    &format!(
+                        "interrupted by {} after cycle {cycle}; restart {} written",
+                        crate::io::interrupt::name(signal),
+                        restart.display()
+                    ),
+                )?;
+                return Err(RunError::Interrupted {
+                    signal,
+                    cycle,
+                    restart,
+                });
+            }
             if let Some(b) = &bar
                 && (c1 % 64 == 0 || c1 == n)
             {

@@ -44,6 +44,16 @@ pub enum RunError {
     /// An output file could not be written.
     #[error("output: {0}")]
     Io(#[from] std::io::Error),
+    /// SIGINT or SIGTERM arrived: the cycle was finished and `restart` written.
+    #[error("interrupted by {} after cycle {cycle}; restart {} written", crate::io::interrupt::name(*signal), restart.display())]
+    Interrupted {
+        /// The signal number.
+        signal: i32,
+        /// The deck's cumulative cycle.
+        cycle: u64,
+        /// The restart written.
+        restart: PathBuf,
+    },
     /// The run was asked to stop (tests: `stop_after_cycles`).
     #[error("stopped after {0} cycles as asked")]
     Stopped(u64),

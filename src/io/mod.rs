@@ -3,6 +3,7 @@
 pub mod csv_out;
 pub mod budget;
 pub mod golden;
+pub mod interrupt;
 pub mod legacy;
 pub mod outputs;
 pub mod restart;

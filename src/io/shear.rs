@@ -110,6 +110,29 @@ pub fn write_shear_csv(out: &Path, b: &ShearBox) -> std::io::Result<Vec<ShearRow
             e.3 = Some(num(fzi)?);
         }
     }
+    let seen: std::collections::BTreeSet<usize> = text
+        .lines()
+        .skip(1)
+        .filter_map(|l| l.split(',').nth(mi)?.parse().ok())
+        .collect();
+    for (what, id) in [("LOWER", Some(b.moving)), ("UPPER", Some(b.held)), ("PLATE", b.plate)] {
+        if let Some(id) = id
+            && !seen.contains(&id)
+        {
+            return Err(std::io::Error::new(
+                std::io::ErrorKind::InvalidInput,
+                format!(
+                    "--shear {what} names master {id}, but the run has no master {id} \
+                     (masters.csv lists {})",
+                    if seen.is_empty() {
+                        "none".to_string()
+                    } else {
+                        seen.iter().map(|m| m.to_string()).collect::<Vec<_>>().join(", ")
+                    }
+                ),
+            ));
+        }
+    }
     let mut csv = CsvHistory::create(
         &out.join("shear.csv"),
         &[
