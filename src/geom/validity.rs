@@ -41,11 +41,16 @@ pub fn shape_defect(corners: &[Vec3], faces: &[Vec<usize>]) -> Option<String> {
             return Some(format!("face {fi} has no area"));
         }
         let n = normal / len;
-        if let Some(&c) = f.iter().find(|&&c| n.dot(&(corners[c] - centre)).abs() > tol) {
+        let off = f
+            .iter()
+            .map(|&c| n.dot(&(corners[c] - centre)).abs())
+            .fold(0.0, f64::max);
+        if off > tol {
+            let list: Vec<String> = f.iter().map(|c| c.to_string()).collect();
             return Some(format!(
-                "face {fi} is not planar: corner {c} is {:e} off the face's plane (tolerance \
-                 {tol:e})",
-                n.dot(&(corners[c] - centre)).abs()
+                "face {fi} (corners {}) is not planar: a corner is {off:e} off the face's mean \
+                 plane (tolerance {tol:e})",
+                list.join(" ")
             ));
         }
         if let Some(c) = (0..corners.len()).find(|&c| n.dot(&(corners[c] - centre)) > tol) {
@@ -106,7 +111,7 @@ mod tests {
         let mut dented = c.clone();
         dented[7] *= 0.8;
         let e = shape_defect(&dented, &f).unwrap();
-        assert!(e.contains("not planar") && e.contains("corner 7"), "{e}");
+        assert!(e.contains("not planar") && e.contains(" 7"), "{e}");
         let mut dup = c.clone();
         dup[3] = dup[1];
         let e = shape_defect(&dup, &f).unwrap();

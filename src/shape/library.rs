@@ -357,9 +357,6 @@ fn check_topology(
     start: Pos,
     k: usize,
 ) -> Result<(), LibraryError> {
-    if let Some(why) = crate::geom::validity::shape_defect(&shape.corners, &shape.faces) {
-        return Err(r.err_at(start, format!("prototype {k}: {why}")));
-    }
     if let Some(ne) = nedgep
         && shape.edges.len() != ne
     {
@@ -425,6 +422,10 @@ fn check_topology(
                 ),
             ));
         }
+    }
+    // Convex, planar faces, distinct corners, not too small (geom::validity).
+    if let Some(why) = crate::geom::validity::shape_defect(&shape.corners, &shape.faces) {
+        return Err(r.err_at(start, format!("prototype {k}: {why}")));
     }
     Ok(())
 }
