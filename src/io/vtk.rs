@@ -511,8 +511,9 @@ pub struct Event {
 }
 
 /// The VTK series of one run folder: writes the parts at each event and keeps the `.pvd`
-/// collections up to date (rewritten whole after every event, through a temporary file and a
-/// rename, so a killed run leaves a valid series).
+/// collections up to date: a new last event is appended (its entries and the closing tags in
+/// one write); anything else, and a resume, rewrites them whole through a temporary file and a
+/// rename.
 pub struct VtkSeries {
     out: PathBuf,
     events: Vec<Event>,
@@ -579,13 +580,48 @@ impl VtkSeries {
             wr(&mut f, snap)?;
             f.flush()?;
         }
-        self.events.retain(|e| e.cycle != snap.cycle);
-        self.events.push(Event {
+        let ev = Event {
             cycle: snap.cycle,
             time: snap.time,
-        });
+        };
+        if self.events.last().is_some_and(|l| l.cycle < ev.cycle) || self.events.is_empty() {
+            // The usual case, a later event: appended to each collection, not rewritten (a
+            // rewrite costs as much as the series is long, so plots would slow down).
+            self.events.push(ev);
+            if self.append_collections(ev).is_ok() {
+                return Ok(());
+            }
+            return self.write_collections();
+        }
+        self.events.retain(|e| e.cycle != snap.cycle);
+        self.events.push(ev);
         self.events.sort_by_key(|e| e.cycle);
         self.write_collections()
+    }
+
+    /// Adds event `e` to the end of every collection: the closing tags are overwritten by the
+    /// new entries and written again after them. Fails (and the caller rewrites the whole
+    /// collections) when a file does not end with the closing tags.
+    fn append_collections(&self, e: Event) -> io::Result<()> {
+        let mut targets: Vec<(PathBuf, String)> = PARTS
+            .iter()
+            .map(|part| {
+                (
+                    self.out.join("vtk").join(format!("{part}.pvd")),
+                    dataset(e.time, 0, part, &format!("{part}_{:09}.vtu", e.cycle)),
+                )
+            })
+            .collect();
+        let all: String = PARTS
+            .iter()
+            .enumerate()
+            .map(|(k, part)| dataset(e.time, k, part, &file_name(part, e.cycle)))
+            .collect();
+        targets.push((self.out.join("run.pvd"), all));
+        for (path, body) in targets {
+            append_before_footer(&path, &body)?;
+        }
+        Ok(())
     }
 
     fn write_collections(&self) -> io::Result<()> {
@@ -622,6 +658,28 @@ fn dataset(time: f64, part: usize, name: &str, file: &str) -> String {
     )
 }
 
+/// The closing tags of a collection.
+const FOOTER: &str = "  </Collection>\n</VTKFile>\n";
+
+/// Writes `body` and the footer over the footer at the end of `path`, in one write.
+fn append_before_footer(path: &Path, body: &str) -> io::Result<()> {
+    use std::io::{Read, Seek, SeekFrom};
+    let mut f = fs::OpenOptions::new().read(true).write(true).open(path)?;
+    let len = f.metadata()?.len();
+    let flen = FOOTER.len() as u64;
+    let mut tail = vec![0u8; FOOTER.len()];
+    if len < flen {
+        return Err(io::Error::new(io::ErrorKind::InvalidData, "collection too short"));
+    }
+    f.seek(SeekFrom::Start(len - flen))?;
+    f.read_exact(&mut tail)?;
+    if tail != FOOTER.as_bytes() {
+        return Err(io::Error::new(io::ErrorKind::InvalidData, "no closing tags"));
+    }
+    f.seek(SeekFrom::Start(len - flen))?;
+    f.write_all(format!("{body}{FOOTER}").as_bytes())
+}
+
 fn collection(body: &[String]) -> String {
     let mut s = String::from(
         "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n  <Collection>\n",
@@ -629,7 +687,7 @@ fn collection(body: &[String]) -> String {
     for line in body {
         s.push_str(line);
     }
-    s.push_str("  </Collection>\n</VTKFile>\n");
+    s.push_str(FOOTER);
     s
 }
 
@@ -723,6 +781,29 @@ mod tests {
     }
 
     /// Resume keeps the events up to the restart cycle and drops later files.
+    #[test]
+    fn series_appends_without_rewriting() {
+        use std::os::unix::fs::MetadataExt;
+        let dir = tempfile::tempdir().unwrap();
+        let mut s = two_cubes();
+        let mut series = VtkSeries::create(dir.path()).unwrap();
+        let inode = || fs::metadata(dir.path().join("run.pvd")).unwrap().ino();
+        let first = inode();
+        for c in [10, 20, 30] {
+            s.cycle = c;
+            s.time = c as f64 * 1e-4;
+            series.write(&s).unwrap();
+        }
+        // Appended in place (a rewrite goes through a new file and a rename).
+        assert_eq!(inode(), first);
+        let appended = fs::read_to_string(dir.path().join("run.pvd")).unwrap();
+        let blocks = fs::read_to_string(dir.path().join("vtk/blocks.pvd")).unwrap();
+        series.write_collections().unwrap();
+        assert_eq!(fs::read_to_string(dir.path().join("run.pvd")).unwrap(), appended);
+        assert_eq!(fs::read_to_string(dir.path().join("vtk/blocks.pvd")).unwrap(), blocks);
+        assert_eq!(appended.matches("<DataSet").count(), 12);
+    }
+
     #[test]
     fn series_resume_truncates() {
         let dir = tempfile::tempdir().unwrap();

@@ -668,6 +668,34 @@ mod tests {
             .join(name)
     }
 
+    /// Every library of the repository passes the reader's checks, the shape checks included
+    /// (convex, planar faces, distinct corners: geom::validity).
+    #[test]
+    fn every_shipped_library_reads() {
+        let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("libraries");
+        let mut n = 0;
+        for e in std::fs::read_dir(dir).unwrap() {
+            let p = e.unwrap().path();
+            if p.extension().is_some_and(|x| x == "lib") {
+                Library::read(&p).unwrap_or_else(|e| panic!("{e}"));
+                n += 1;
+            }
+        }
+        assert!(n >= 13, "{n} libraries");
+    }
+
+    /// A dented cube (one corner pushed in: three faces not planar) is refused with the line of
+    /// its prototype.
+    #[test]
+    fn rejects_a_non_convex_prototype() {
+        let t = cube_text();
+        let dented = t.replacen(" 0.5  0.5  0.5", " 0.3  0.3  0.3", 1);
+        assert_ne!(dented, t);
+        let e = Library::parse("x.lib", &dented).unwrap_err();
+        assert_eq!(e.line, 3, "{e}");
+        assert!(e.msg.contains("not planar"), "{e}");
+    }
+
     /// cube.lib (facts §3.1 example, accepted by the original): unit cube, 12 edges, farest √3/2.
     #[test]
     fn reads_cube_lib() {
