@@ -67,7 +67,9 @@ fn err_at(text: &str, dialect: Dialect, line: usize, col: usize, cmd: &str, fiel
     // The rendering carries the location, a snippet and a caret, and says the message once.
     let shown = d.render(&src, false);
     assert!(
-        shown.contains(&format!("t.deck:{line}:{col}")) && shown.contains(" | ") && shown.contains('^'),
+        shown.contains(&format!("t.deck:{line}:{col}"))
+            && shown.contains(" | ")
+            && shown.contains('^'),
         "{shown}"
     );
     assert_eq!(shown.matches(d.message.as_str()).count(), 1, "{shown}");
@@ -318,12 +320,9 @@ fn genm_library_in_appendix_layout() {
 fn genm_scanned_record_reads_like_scanf() {
     let body = format!("2\n{INIT2}GENM\nLIBRARY\n1\n1 1 0.0253 0 0 0\n0.5 0.2 0.15\n0\n");
     let (_, strict) = run(&body, Dialect::Auto);
-    assert!(
-        strict
-            .diags
-            .iter()
-            .any(|d| d.is_error() && d.message.contains("malformed number") && d.message.contains("'0.0253'"))
-    );
+    assert!(strict.diags.iter().any(|d| d.is_error()
+        && d.message.contains("malformed number")
+        && d.message.contains("'0.0253'")));
     let (_, c) = run(&format!("// bloks3d-numbers: scanf\n{body}"), Dialect::Auto);
     match first::<genm::Genm>(&c) {
         genm::Genm::Library(ms) => {

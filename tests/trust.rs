@@ -34,7 +34,11 @@ fn drop_quick_with(dir: &Path, name: &str, edits: &[(usize, &str)]) -> PathBuf {
     }
     // The deck's library, found from its new folder.
     let lib = root().join("libraries/poly12.lib");
-    let body = format!("// bloks3d-library: {}\n{}\n", lib.display(), lines.join("\n"));
+    let body = format!(
+        "// bloks3d-library: {}\n{}\n",
+        lib.display(),
+        lines.join("\n")
+    );
     let p = dir.join(name);
     std::fs::write(&p, body).unwrap();
     p
@@ -64,7 +68,10 @@ fn a_huge_cell_grid_is_refused_at_check() {
     let d = drop_quick_with(t.path(), "g.deck", &[(23, "100000 100000 100000 0.05")]);
     let (code, _, err) = bloks3d(&["check", s(&d)]);
     assert_eq!(code, 1, "{err}");
-    assert!(err.contains("g.deck:24:1") && err.contains("IXBOXES") && err.contains("cells"), "{err}");
+    assert!(
+        err.contains("g.deck:24:1") && err.contains("IXBOXES") && err.contains("cells"),
+        "{err}"
+    );
     // check reports the memory a valid deck needs.
     let (code, out, err) = bloks3d(&["check", "decks/drop-quick.deck"]);
     assert_eq!(code, 0, "{err}");
@@ -87,7 +94,10 @@ fn output_beyond_the_limit_is_refused_unless_allowed() {
     let d = cube_deck(t.path(), "big.deck", "10000000 1 1 10000000", "");
     let (code, _, err) = bloks3d(&["check", s(&d)]);
     assert_eq!(code, 1, "{err}");
-    assert!(err.contains("--allow-large-output") && err.contains("files"), "{err}");
+    assert!(
+        err.contains("--allow-large-output") && err.contains("files"),
+        "{err}"
+    );
     let (code, _, _) = bloks3d(&["check", s(&d), "--allow-large-output"]);
     assert_eq!(code, 0);
     let out = t.path().join("big");
@@ -149,7 +159,10 @@ fn another_deck_does_not_overwrite_a_run_folder_and_stale_temporaries_go() {
     let hist = std::fs::read(out.join("history.csv")).unwrap();
     let (code, _, err) = bloks3d(&["run", s(&b), "--out", s(&out), "--quiet"]);
     assert_eq!(code, 1, "{err}");
-    assert!(err.contains("a.deck") && err.contains("--reuse-out"), "{err}");
+    assert!(
+        err.contains("a.deck") && err.contains("--reuse-out"),
+        "{err}"
+    );
     assert_eq!(std::fs::read(out.join("history.csv")).unwrap(), hist);
     // A run that fails before it starts (missing library) leaves the old results alone.
     let (code, _, err) = bloks3d(&[
@@ -170,7 +183,10 @@ fn another_deck_does_not_overwrite_a_run_folder_and_stale_temporaries_go() {
     assert_eq!(code, 0, "{err}");
     assert!(!out.join(".a_10.tmp-4000000000").exists());
     assert!(err.contains("interrupted write"), "{err}");
-    assert!(!out.join(".bloks3d.lock").exists(), "the lock outlived the run");
+    assert!(
+        !out.join(".bloks3d.lock").exists(),
+        "the lock outlived the run"
+    );
 }
 
 // ----- 5. WRST ----------------------------------------------------------------------------------
@@ -178,10 +194,18 @@ fn another_deck_does_not_overwrite_a_run_folder_and_stale_temporaries_go() {
 #[test]
 fn wrst_outside_the_run_folder_is_refused() {
     let t = tempfile::tempdir().unwrap();
-    let d = cube_deck(t.path(), "w.deck", "10 10 10 10", "WRST\n../victim/notes.txt\n");
+    let d = cube_deck(
+        t.path(),
+        "w.deck",
+        "10 10 10 10",
+        "WRST\n../victim/notes.txt\n",
+    );
     let (code, _, err) = bloks3d(&["check", s(&d)]);
     assert_eq!(code, 1, "{err}");
-    assert!(err.contains("WRST: file") && err.contains("folder part"), "{err}");
+    assert!(
+        err.contains("WRST: file") && err.contains("folder part"),
+        "{err}"
+    );
 }
 
 // ----- 7. signals -------------------------------------------------------------------------------
@@ -189,10 +213,22 @@ fn wrst_outside_the_run_folder_is_refused() {
 #[test]
 fn sigint_finishes_the_cycle_writes_a_restart_and_says_how_to_resume() {
     let t = tempfile::tempdir().unwrap();
-    let d = cube_deck(t.path(), "long.deck", "100000000 2000 100000000 100000000", "");
+    let d = cube_deck(
+        t.path(),
+        "long.deck",
+        "100000000 2000 100000000 100000000",
+        "",
+    );
     let out = t.path().join("long");
-    let mut child = Command::new(BIN)
-        .args(["run", s(&d), "--out", s(&out), "--no-vtk", "--allow-large-output"])
+    let child = Command::new(BIN)
+        .args([
+            "run",
+            s(&d),
+            "--out",
+            s(&out),
+            "--no-vtk",
+            "--allow-large-output",
+        ])
         .current_dir(root())
         .stdout(Stdio::null())
         .stderr(Stdio::piped())
@@ -201,7 +237,10 @@ fn sigint_finishes_the_cycle_writes_a_restart_and_says_how_to_resume() {
     // Wait for the run to be cycling (its history has a row), then SIGINT.
     let t0 = Instant::now();
     while !std::fs::read_to_string(out.join("history.csv")).is_ok_and(|h| h.lines().count() > 1) {
-        assert!(t0.elapsed() < Duration::from_secs(60), "the run never printed");
+        assert!(
+            t0.elapsed() < Duration::from_secs(60),
+            "the run never printed"
+        );
         std::thread::sleep(Duration::from_millis(20));
     }
     let st = Command::new("kill")
@@ -212,7 +251,10 @@ fn sigint_finishes_the_cycle_writes_a_restart_and_says_how_to_resume() {
     let o = child.wait_with_output().unwrap();
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(130), "{err}");
-    assert!(err.contains("SIGINT") && err.contains("bloks3d resume"), "{err}");
+    assert!(
+        err.contains("SIGINT") && err.contains("bloks3d resume"),
+        "{err}"
+    );
     let restart = err
         .lines()
         .find_map(|l| l.strip_prefix("resume with: bloks3d resume "))
@@ -265,10 +307,16 @@ fn a_malformed_number_is_an_error_unless_the_deck_asks_for_scanf() {
     std::fs::write(&p, text.replacen("2e7 1e7 0.6", "2e7 1.0.0E+07 0.6", 1)).unwrap();
     let (code, _, err) = bloks3d(&["check", s(&p)]);
     assert_eq!(code, 1, "{err}");
-    assert!(err.contains("malformed number") && err.contains("bloks3d-numbers: scanf"), "{err}");
+    assert!(
+        err.contains("malformed number") && err.contains("bloks3d-numbers: scanf"),
+        "{err}"
+    );
     std::fs::write(
         &p,
-        format!("// bloks3d-numbers: scanf\n{}", text.replacen("2e7 1e7", "2e7 1.0e7.0", 1)),
+        format!(
+            "// bloks3d-numbers: scanf\n{}",
+            text.replacen("2e7 1e7", "2e7 1.0e7.0", 1)
+        ),
     )
     .unwrap();
     let (code, _, err) = bloks3d(&["check", s(&p)]);
@@ -283,10 +331,26 @@ fn shear_and_track_naming_nothing_are_errors() {
     let t = tempfile::tempdir().unwrap();
     let d = cube_deck(t.path(), "s.deck", "10 5 10 10", "");
     let out = t.path().join("s");
-    let (code, o, err) = bloks3d(&["run", s(&d), "--out", s(&out), "--quiet", "--shear", "5:6:0.09"]);
+    let (code, o, err) = bloks3d(&[
+        "run",
+        s(&d),
+        "--out",
+        s(&out),
+        "--quiet",
+        "--shear",
+        "5:6:0.09",
+    ]);
     assert_eq!(code, 1, "{err}");
     assert!(err.contains("master 5") && !o.contains("-inf"), "{err}");
-    let (code, _, err) = bloks3d(&["run", s(&d), "--out", s(&out), "--quiet", "--track", "99999"]);
+    let (code, _, err) = bloks3d(&[
+        "run",
+        s(&d),
+        "--out",
+        s(&out),
+        "--quiet",
+        "--track",
+        "99999",
+    ]);
     assert_eq!(code, 1, "{err}");
     assert!(err.contains("--track 99999"), "{err}");
 }
@@ -300,5 +364,8 @@ fn check_finds_a_missing_library_and_names_the_path() {
         "/nonexistent/lib/poly.lib",
     ]);
     assert_eq!(code, 1, "{err}");
-    assert!(err.contains("/nonexistent/lib/poly.lib") && err.contains("GENB"), "{err}");
+    assert!(
+        err.contains("/nonexistent/lib/poly.lib") && err.contains("GENB"),
+        "{err}"
+    );
 }

@@ -118,7 +118,8 @@ fn resources(path: &Path, src: &SourceFile, listing: &registry::Listing, args: &
     for r in &b.runns {
         println!("{}: {r}", src.name);
     }
-    if let Some(p) = super::preflight::budget_problem(listing, !args.no_vtk, args.allow_large_output)
+    if let Some(p) =
+        super::preflight::budget_problem(listing, !args.no_vtk, args.allow_large_output)
     {
         eprintln!("{}: error: {p}", src.name);
         errors += 1;

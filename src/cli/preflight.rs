@@ -68,7 +68,11 @@ pub fn deck_extent(listing: &Listing) -> (Option<usize>, Option<usize>) {
 }
 
 /// Checks `--shear` and `--track` against the deck's masters and blocks, where known.
-pub fn targets_problem(listing: &Listing, shear: Option<&ShearBox>, track: &[usize]) -> Option<String> {
+pub fn targets_problem(
+    listing: &Listing,
+    shear: Option<&ShearBox>,
+    track: &[usize],
+) -> Option<String> {
     let (blocks, masters) = deck_extent(listing);
     if let (Some(b), Some(&bad)) = (blocks, track.iter().find(|&&t| Some(t) >= blocks)) {
         return Some(format!(
@@ -141,8 +145,8 @@ pub fn tracked_rows_problem(out: &Path, track: &[usize]) -> Option<String> {
     if track.is_empty() {
         return None;
     }
-    let printed = std::fs::read_to_string(out.join("history.csv"))
-        .is_ok_and(|h| h.lines().nth(1).is_some());
+    let printed =
+        std::fs::read_to_string(out.join("history.csv")).is_ok_and(|h| h.lines().nth(1).is_some());
     if !printed {
         return None;
     }

@@ -1,9 +1,9 @@
 //! `bloks3d run DECK`: runs a deck into a run folder (outputs and restarts). Exit 0 when the
 //! deck ran to its end, 1 when it is invalid or a command failed.
 
+use super::preflight;
 use crate::commands::Dialect;
 use crate::commands::session::{DEFAULT_SEED, Progress, RunSettings};
-use super::preflight;
 use crate::interp::{self, RunControl};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -199,7 +199,11 @@ pub fn run(args: Args) -> anyhow::Result<i32> {
         Ok(l) => l,
         Err(e) => {
             eprintln!("error: {e}");
-            return Ok(if matches!(e, interp::InterpError::Read { .. }) { 2 } else { 1 });
+            return Ok(if matches!(e, interp::InterpError::Read { .. }) {
+                2
+            } else {
+                1
+            });
         }
     };
     let track = settings.track.clone();
@@ -229,7 +233,15 @@ pub fn run(args: Args) -> anyhow::Result<i32> {
         eprintln!("warning: cannot handle SIGINT/SIGTERM: {e}");
     }
     let result = interp::run_deck(settings, &ctl);
-    finish(&args.deck, &out, &held, result, args.quiet, shear.is_some(), &track)
+    finish(
+        &args.deck,
+        &out,
+        &held,
+        result,
+        args.quiet,
+        shear.is_some(),
+        &track,
+    )
 }
 
 /// Reports the end of a run or resume: the summary, the state hash, the shear plot; an error
@@ -312,12 +324,22 @@ pub fn shear_plot(out: &Path) -> anyhow::Result<()> {
         }
     }
     // The peak while shearing (rows with a shear displacement), not the impact of the plate.
-    let peak = pts
-        .iter()
-        .filter(|p| p.0 > 0.0)
-        .map(|p| p.1)
-        .fold(f64::NEG_INFINITY, f64::max);
-    println!("peak_shear_stress_kpa: {peak}");
+    let shearing: Vec<(f64, f64)> = pts.iter().copied().filter(|p| p.0 > 0.0).collect();
+    match shear_peak(&shearing) {
+        None => anyhow::bail!(
+            "{}: no row with a shear displacement: did the LOWER master of --shear move?",
+            out.join("shear.csv").display()
+        ),
+        Some(Peak::At { mm, kpa }) => {
+            println!("peak_shear_stress_kpa: {kpa:.1}");
+            println!("peak_shear_displacement_mm: {mm:.2}");
+        }
+        Some(Peak::NoneWithin { travel_mm, max_kpa }) => println!(
+            "peak_shear_stress_kpa: none (no peak within the travel of {travel_mm:.2} mm; the \
+             largest shear stress, {max_kpa:.1} kPa, is not followed by a drop of {}%)",
+            PEAK_DROP * 100.0
+        ),
+    }
     super::plot::line_chart_png(
         &out.join("shear.png"),
         "direct shear: stress against shear displacement",
@@ -330,9 +352,70 @@ pub fn shear_plot(out: &Path) -> anyhow::Result<()> {
     )
 }
 
+/// The drop after the maximum that makes it a peak (a fraction of the maximum).
+pub const PEAK_DROP: f64 = 0.02;
+
+/// The peak of a shear curve.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Peak {
+    /// The maximum, followed by a drop of at least [`PEAK_DROP`] of it.
+    At {
+        /// Shear displacement (mm).
+        mm: f64,
+        /// Shear stress (kPa).
+        kpa: f64,
+    },
+    /// The stress never drops that much after its maximum within the travel.
+    NoneWithin {
+        /// The travel (mm).
+        travel_mm: f64,
+        /// The largest stress (kPa).
+        max_kpa: f64,
+    },
+}
+
+/// The peak of `(displacement mm, stress kPa)` rows in order of displacement; `None` without
+/// rows.
+pub fn shear_peak(rows: &[(f64, f64)]) -> Option<Peak> {
+    let (i, &(mm, kpa)) = rows
+        .iter()
+        .enumerate()
+        .max_by(|a, b| a.1.1.total_cmp(&b.1.1).then(b.0.cmp(&a.0)))?;
+    let drop = rows[i..].iter().any(|r| r.1 <= kpa - PEAK_DROP * kpa.abs());
+    Some(if drop {
+        Peak::At { mm, kpa }
+    } else {
+        Peak::NoneWithin {
+            travel_mm: rows.last().map_or(0.0, |r| r.0),
+            max_kpa: kpa,
+        }
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_peak_is_a_maximum_followed_by_a_drop() {
+        let rising = [(1.0, 100.0), (2.0, 150.0), (3.0, 180.0)];
+        assert_eq!(
+            shear_peak(&rising),
+            Some(Peak::NoneWithin {
+                travel_mm: 3.0,
+                max_kpa: 180.0
+            })
+        );
+        let peaked = [(1.0, 100.0), (2.0, 200.0), (3.0, 170.0)];
+        assert_eq!(
+            shear_peak(&peaked),
+            Some(Peak::At {
+                mm: 2.0,
+                kpa: 200.0
+            })
+        );
+        assert_eq!(shear_peak(&[]), None);
+    }
 
     #[test]
     fn deck_directives_are_read_from_comments() {

@@ -409,7 +409,10 @@ impl Command for Init {
         for (c, f) in self.cells.iter().zip(["IXBOXES", "IYBOXES", "IZBOXES"]) {
             cx.positive_int(c, f);
         }
-        let [ix, iy, iz] = self.cells.each_ref().map(|c| u64::try_from(c.value).unwrap_or(0));
+        let [ix, iy, iz] = self
+            .cells
+            .each_ref()
+            .map(|c| u64::try_from(c.value).unwrap_or(0));
         let ncell = ix.checked_mul(iy).and_then(|v| v.checked_mul(iz));
         if ncell.is_none_or(|n| n > crate::io::budget::MAX_GRID_CELLS) {
             let span = self.cells[0].span.join(self.cells[2].span);
@@ -420,7 +423,10 @@ impl Command for Init {
                     "{ix}×{iy}×{iz} cells need {} of memory for the neighbour-search grid; \
                      bloks3d allows at most {} cells",
                     crate::io::budget::human_bytes(
-                        (ix as f64) * (iy as f64) * (iz as f64) * crate::io::budget::GRID_BYTES_PER_CELL
+                        (ix as f64)
+                            * (iy as f64)
+                            * (iz as f64)
+                            * crate::io::budget::GRID_BYTES_PER_CELL
                     ),
                     crate::io::budget::MAX_GRID_CELLS
                 ),

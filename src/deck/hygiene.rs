@@ -33,7 +33,10 @@ fn binary_at(text: &str) -> Option<(usize, bool)> {
     let total = text.chars().count();
     let nbad = text.chars().filter(|&c| bad(c)).count();
     if nbad * 10 > total {
-        return text.char_indices().find(|&(_, c)| bad(c)).map(|(i, _)| (i, true));
+        return text
+            .char_indices()
+            .find(|&(_, c)| bad(c))
+            .map(|(i, _)| (i, true));
     }
     text.find('\0').map(|i| (i, false))
 }
@@ -56,7 +59,9 @@ pub fn review(src: &SourceFile, diags: &mut Vec<Diag>) {
         diags.push(
             Diag::error(Span::new(at, at), msg)
                 .with_label("not text")
-                .with_help("is this the deck file? check the path, or re-save the deck as plain text"),
+                .with_help(
+                    "is this the deck file? check the path, or re-save the deck as plain text",
+                ),
         );
         return;
     }
@@ -129,7 +134,10 @@ mod tests {
         let long = "9".repeat(100_000);
         let m = shorten_quoted(&format!("expected a number for Kn, found '{long}' here"));
         assert!(m.len() < 200, "{}", m.len());
-        assert!(m.contains("(100000 characters)") && m.ends_with("' here"), "{m}");
+        assert!(
+            m.contains("(100000 characters)") && m.ends_with("' here"),
+            "{m}"
+        );
         assert_eq!(shorten_quoted("found 'ABND'"), "found 'ABND'");
     }
 

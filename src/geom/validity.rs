@@ -17,7 +17,7 @@ pub fn shape_defect(corners: &[Vec3], faces: &[Vec<usize>]) -> Option<String> {
             extent = extent.max((a - b).norm());
         }
     }
-    if !(extent >= MIN_SIZE) {
+    if extent.is_nan() || extent < MIN_SIZE {
         return Some(format!(
             "the shape is {extent:e} across, below the smallest size {MIN_SIZE:e}"
         ));

@@ -1,7 +1,7 @@
 //! Restarts (bincode, one module), outputs (CSV, VTK, the original's files), golden comparison.
 
-pub mod csv_out;
 pub mod budget;
+pub mod csv_out;
 pub mod golden;
 pub mod interrupt;
 pub mod legacy;

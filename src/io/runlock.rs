@@ -166,7 +166,11 @@ mod tests {
         // A pid that does not exist: stale, taken over.
         std::fs::write(out.join(LOCK_NAME), "pid 4000000000\ndeck x\n").unwrap();
         let l = RunLock::acquire(&out, Path::new("a.deck")).unwrap();
-        assert!(std::fs::read_to_string(out.join(LOCK_NAME)).unwrap().contains(&std::process::id().to_string()));
+        assert!(
+            std::fs::read_to_string(out.join(LOCK_NAME))
+                .unwrap()
+                .contains(&std::process::id().to_string())
+        );
         drop(l);
         assert!(!out.join(LOCK_NAME).exists());
     }

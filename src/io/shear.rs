@@ -115,7 +115,11 @@ pub fn write_shear_csv(out: &Path, b: &ShearBox) -> std::io::Result<Vec<ShearRow
         .skip(1)
         .filter_map(|l| l.split(',').nth(mi)?.parse().ok())
         .collect();
-    for (what, id) in [("LOWER", Some(b.moving)), ("UPPER", Some(b.held)), ("PLATE", b.plate)] {
+    for (what, id) in [
+        ("LOWER", Some(b.moving)),
+        ("UPPER", Some(b.held)),
+        ("PLATE", b.plate),
+    ] {
         if let Some(id) = id
             && !seen.contains(&id)
         {
@@ -127,7 +131,10 @@ pub fn write_shear_csv(out: &Path, b: &ShearBox) -> std::io::Result<Vec<ShearRow
                     if seen.is_empty() {
                         "none".to_string()
                     } else {
-                        seen.iter().map(|m| m.to_string()).collect::<Vec<_>>().join(", ")
+                        seen.iter()
+                            .map(|m| m.to_string())
+                            .collect::<Vec<_>>()
+                            .join(", ")
                     }
                 ),
             ));

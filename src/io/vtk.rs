@@ -669,12 +669,18 @@ fn append_before_footer(path: &Path, body: &str) -> io::Result<()> {
     let flen = FOOTER.len() as u64;
     let mut tail = vec![0u8; FOOTER.len()];
     if len < flen {
-        return Err(io::Error::new(io::ErrorKind::InvalidData, "collection too short"));
+        return Err(io::Error::new(
+            io::ErrorKind::InvalidData,
+            "collection too short",
+        ));
     }
     f.seek(SeekFrom::Start(len - flen))?;
     f.read_exact(&mut tail)?;
     if tail != FOOTER.as_bytes() {
-        return Err(io::Error::new(io::ErrorKind::InvalidData, "no closing tags"));
+        return Err(io::Error::new(
+            io::ErrorKind::InvalidData,
+            "no closing tags",
+        ));
     }
     f.seek(SeekFrom::Start(len - flen))?;
     f.write_all(format!("{body}{FOOTER}").as_bytes())
@@ -799,8 +805,14 @@ mod tests {
         let appended = fs::read_to_string(dir.path().join("run.pvd")).unwrap();
         let blocks = fs::read_to_string(dir.path().join("vtk/blocks.pvd")).unwrap();
         series.write_collections().unwrap();
-        assert_eq!(fs::read_to_string(dir.path().join("run.pvd")).unwrap(), appended);
-        assert_eq!(fs::read_to_string(dir.path().join("vtk/blocks.pvd")).unwrap(), blocks);
+        assert_eq!(
+            fs::read_to_string(dir.path().join("run.pvd")).unwrap(),
+            appended
+        );
+        assert_eq!(
+            fs::read_to_string(dir.path().join("vtk/blocks.pvd")).unwrap(),
+            blocks
+        );
         assert_eq!(appended.matches("<DataSet").count(), 12);
     }
 
