@@ -55,10 +55,28 @@ pub fn run(args: Args) -> anyhow::Result<i32> {
             .map(|n| args.decks_dir.join(format!("{n}.deck")))
             .collect();
     }
+    // A bare name (`golden drop-quick`) is `decks/drop-quick.deck`.
+    for d in &mut decks {
+        let by_name = args.decks_dir.join(format!("{}.deck", d.display()));
+        if !d.is_file() && d.extension().is_none() && by_name.is_file() {
+            *d = by_name;
+        }
+    }
     let mut all_ok = true;
     for deck in &decks {
         let name = deck_name(deck);
         let gdir = args.golden_dir.join(&name);
+        if !gdir.is_dir() {
+            eprintln!(
+                "{name}: no golden folder {}: nothing to compare with (bless one with --bless \
+                 after checking the run by hand)",
+                gdir.display()
+            );
+            if !args.bless {
+                all_ok = false;
+                continue;
+            }
+        }
         let out =
             std::env::temp_dir().join(format!("bloks3d-golden-{}-{name}", std::process::id()));
         let _ = std::fs::remove_dir_all(&out);
