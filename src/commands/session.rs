@@ -45,6 +45,16 @@ pub enum RunError {
     /// An output file could not be written.
     #[error("output: {0}")]
     Io(#[from] std::io::Error),
+    /// SIGINT or SIGTERM arrived: the cycle was finished and `restart` written.
+    #[error("interrupted by {} after cycle {cycle}; restart {} written", crate::io::interrupt::name(*signal), restart.display())]
+    Interrupted {
+        /// The signal number.
+        signal: i32,
+        /// The deck's cumulative cycle.
+        cycle: u64,
+        /// The restart written.
+        restart: PathBuf,
+    },
     /// The run was asked to stop (tests: `stop_after_cycles`).
     #[error("stopped after {0} cycles as asked")]
     Stopped(u64),
@@ -401,13 +411,12 @@ impl Session {
         cands.into_iter().find(|p| p.is_file())
     }
 
-    /// Writes the restart `path` (a name inside OUT, or a path) with the present state.
+    /// Writes the restart `name` (a plain name inside OUT) with the present state.
     pub fn write_restart(&mut self, name: &str) -> Result<PathBuf, RunError> {
-        let path = if Path::new(name).is_absolute() {
-            PathBuf::from(name)
-        } else {
-            self.out().join(name)
-        };
+        if let Some(why) = restart::plain_name_problem(name) {
+            return Err(RunError::cmd("restart", why));
+        }
+        let path = self.out().join(name);
         self.state.extra_lengths = [&self.state.otpc, &self.state.otsc]
             .into_iter()
             .flatten()
