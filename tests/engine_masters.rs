@@ -6,20 +6,11 @@ use bloks3d::engine::{
     BlockSpec, ContactSpec, InitParams, MasterBc, MasterSlaves, MasterSpec, MaterialSpec, PlaneBc,
     World, slave_spec,
 };
-use bloks3d::geom::hull::convex_hull;
 use bloks3d::geom::{Polyhedron, Vec3};
 use nalgebra::UnitQuaternion;
 
 fn cuboid(a: f64, b: f64, c: f64) -> Polyhedron {
-    let mut pts = Vec::new();
-    for &x in &[-a / 2.0, a / 2.0] {
-        for &y in &[-b / 2.0, b / 2.0] {
-            for &z in &[-c / 2.0, c / 2.0] {
-                pts.push(Vec3::new(x, y, z));
-            }
-        }
-    }
-    convex_hull(&pts).expect("cuboid hull")
+    Polyhedron::cuboid(a, b, c).expect("cuboid hull")
 }
 
 /// A world of one material (ρ = 2600 kg/m³), cubes of size `size`, domain 10 × 10 × 10 m.

@@ -7,8 +7,8 @@ use bloks3d::contact::wall::{WallPlane, detect_wall};
 use bloks3d::contact::{ContactGeometry, ContactState, DetectParams, PosedBlock, detect_pair};
 use bloks3d::engine::scenario::{PileSpec, dropped_pile};
 use bloks3d::engine::{BlockSpec, ContactSpec, InitParams, MaterialSpec, Other, World};
+use bloks3d::geom::Polyhedron;
 use bloks3d::geom::Vec3;
-use bloks3d::geom::hull::convex_hull;
 use nalgebra::UnitQuaternion;
 use std::collections::BTreeSet;
 
@@ -250,15 +250,7 @@ fn stack_of_three_blocks_stays_stacked() {
     .expect("w");
     w.add_plane(0, Vec3::new(10.0, 10.0, 5.0), Vec3::z(), vec![])
         .expect("plane");
-    let mut pts = Vec::new();
-    for &x in &[-0.5, 0.5] {
-        for &y in &[-0.5, 0.5] {
-            for &z in &[-0.5, 0.5] {
-                pts.push(Vec3::new(x, y, z));
-            }
-        }
-    }
-    let cube = convex_hull(&pts).expect("cube");
+    let cube = Polyhedron::cuboid(1.0, 1.0, 1.0).expect("cube");
     let mut ids = Vec::new();
     for k in 0..3 {
         ids.push(

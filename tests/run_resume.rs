@@ -11,33 +11,9 @@ use std::time::{Duration, Instant};
 
 mod common;
 
-const BIN: &str = env!("CARGO_BIN_EXE_bloks3d");
+use common::{BIN, hash_of, root, run_cmd};
+
 const DECK: &str = "decks/drop-quick.deck";
-
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
-
-fn run_cmd(args: &[&str]) -> (i32, String, String) {
-    let o = Command::new(BIN)
-        .args(args)
-        .current_dir(root())
-        .output()
-        .expect("spawn bloks3d");
-    (
-        o.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&o.stdout).into_owned(),
-        String::from_utf8_lossy(&o.stderr).into_owned(),
-    )
-}
-
-fn hash_of(stdout: &str) -> String {
-    stdout
-        .lines()
-        .find_map(|l| l.strip_prefix("state_hash: "))
-        .unwrap_or_else(|| panic!("no state_hash line in {stdout:?}"))
-        .to_string()
-}
 
 /// The restarts in `out` that `bloks3d run` wrote, with their headers.
 fn restarts(out: &Path) -> Vec<(PathBuf, restart::RestartHeader)> {
@@ -53,8 +29,15 @@ fn restarts(out: &Path) -> Vec<(PathBuf, restart::RestartHeader)> {
     v
 }
 
-/// A seed from the clock: the kill moment differs from run to run (printed for reproduction).
-fn clock_seed() -> u64 {
+/// The kill seed: `BLOKS3D_KILL_SEED` when set (to replay a failure), else one from the clock,
+/// so the kill moment differs from run to run. Printed either way.
+fn kill_seed() -> u64 {
+    if let Some(s) = std::env::var("BLOKS3D_KILL_SEED")
+        .ok()
+        .and_then(|v| v.trim().parse().ok())
+    {
+        return s;
+    }
     std::time::SystemTime::now()
         .duration_since(std::time::UNIX_EPOCH)
         .map_or(7, |d| d.subsec_nanos() as u64)
@@ -73,9 +56,11 @@ fn kill_and_resume_is_bit_exact() {
     assert_eq!(code, 0, "straight run failed: {err}");
     let want = hash_of(&out);
 
-    let seed = clock_seed();
+    let seed = kill_seed();
     let delay = Duration::from_millis(seed % 150);
-    eprintln!("kill delay after the first restart: {delay:?} (seed {seed})");
+    eprintln!(
+        "kill delay after the first restart: {delay:?} (replay with BLOKS3D_KILL_SEED={seed})"
+    );
     let mut child = Command::new(BIN)
         .args([
             "run",
@@ -315,4 +300,69 @@ fn resume_inside_a_print_interval_writes_the_same_force_means() {
         rows.iter()
             .any(|r| (r[14] - r[20]).abs() > 1e-6 * r[14].abs().max(1.0))
     );
+}
+
+/// The frozen restart of this format version (`tests/data/restart-v2/frozen_40`: two cubes on a
+/// floor inside a RUNN, with pending AFDM and AHFDM requests and live contacts). Decoding it and
+/// encoding it again must give the file byte for byte: any change of the payload layout (a
+/// field added, moved or retyped anywhere in the world or the interpreter state) fails here,
+/// and then the format version must be raised, with a new fixture for the new version and the
+/// old one kept to test that it still reads.
+#[test]
+fn frozen_restart_encodes_back_byte_for_byte() {
+    use bloks3d::commands::session::RestartPayload;
+    let p = root().join("tests/data/restart-v2/frozen_40");
+    let bytes = std::fs::read(&p).expect("fixture");
+    assert_eq!(
+        restart::file_version(&p).expect("version"),
+        restart::FORMAT_VERSION,
+        "the frozen fixture must be of the version this build writes"
+    );
+    let (h, payload): (_, RestartPayload) = restart::read(&p).expect("fixture reads");
+    assert!(h.contacts > 0, "the fixture holds contacts");
+    assert_eq!(payload.state.replace_loads.len(), 1);
+    assert_eq!(payload.state.harmonic_loads.len(), 1);
+    let again = restart::encode(&p, &h, &payload).expect("encode");
+    assert!(
+        again == bytes,
+        "the restart payload encoding changed: raise restart::FORMAT_VERSION, keep reading the \
+         old version, and freeze a new fixture"
+    );
+}
+
+/// Resuming the frozen restart (its AFDM and AHFDM requests go back into the world) ends where
+/// an uninterrupted run of the same deck ends, bit for bit.
+#[test]
+fn frozen_restart_resumes_to_the_same_end_as_a_straight_run() {
+    let tmp = tempfile::tempdir().unwrap();
+    let deck = root().join("tests/data/restart-v2/frozen.deck");
+    let straight = tmp.path().join("straight");
+    let (code, out, err) = run_cmd(&[
+        "run",
+        deck.to_str().unwrap(),
+        "--out",
+        straight.to_str().unwrap(),
+        "--quiet",
+        "--no-vtk",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let want = hash_of(&out);
+    let resumed = tmp.path().join("resumed");
+    let fixture = root().join("tests/data/restart-v2/frozen_40");
+    let (code, out, err) = run_cmd(&[
+        "resume",
+        fixture.to_str().unwrap(),
+        "--deck",
+        deck.to_str().unwrap(),
+        "--out",
+        resumed.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(hash_of(&out), want);
+    // The harmonic force acts from cycle 20 on: the two cubes' constant forces differ from m·g
+    // at the end, which a resume that lost the requests would not show.
+    let a = std::fs::read_to_string(straight.join("history.csv")).unwrap();
+    let b = std::fs::read_to_string(resumed.join("history.csv")).unwrap();
+    assert_eq!(a.lines().last(), b.lines().last());
 }

@@ -12,15 +12,7 @@ fn params() -> DetectParams {
 }
 
 fn cube() -> Polyhedron {
-    let mut pts = Vec::new();
-    for &x in &[-0.5, 0.5] {
-        for &y in &[-0.5, 0.5] {
-            for &z in &[-0.5, 0.5] {
-                pts.push(Vec3::new(x, y, z));
-            }
-        }
-    }
-    convex_hull(&pts).expect("cube hull")
+    Polyhedron::cuboid(1.0, 1.0, 1.0).expect("cube hull")
 }
 
 fn octahedron(r: f64) -> Polyhedron {

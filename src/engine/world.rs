@@ -723,18 +723,9 @@ impl World {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geom::hull::convex_hull;
 
     fn cube() -> Polyhedron {
-        let mut pts = Vec::new();
-        for &x in &[-0.5, 0.5] {
-            for &y in &[-0.5, 0.5] {
-                for &z in &[-0.5, 0.5] {
-                    pts.push(Vec3::new(x, y, z));
-                }
-            }
-        }
-        convex_hull(&pts).expect("cube")
+        Polyhedron::cuboid(1.0, 1.0, 1.0).expect("cube")
     }
 
     fn mat() -> MaterialSpec {

@@ -11,6 +11,22 @@ pub enum HullError {
     Degenerate(usize),
 }
 
+impl Polyhedron {
+    /// An a × b × c box centred on the origin, edges along the axes (the hull of its eight
+    /// corners, corners in x, y, z loop order).
+    pub fn cuboid(a: f64, b: f64, c: f64) -> Result<Polyhedron, HullError> {
+        let mut pts = Vec::with_capacity(8);
+        for x in [-a / 2.0, a / 2.0] {
+            for y in [-b / 2.0, b / 2.0] {
+                for z in [-c / 2.0, c / 2.0] {
+                    pts.push(Vec3::new(x, y, z));
+                }
+            }
+        }
+        convex_hull(&pts)
+    }
+}
+
 /// Convex hull of `points`. Faces whose planes agree within `rel_tol` × (hull size) are merged.
 /// Corners interior to a merged face's edges are dropped, so every corner is a true vertex.
 pub fn convex_hull(points: &[Vec3]) -> Result<Polyhedron, HullError> {

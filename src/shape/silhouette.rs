@@ -199,15 +199,7 @@ mod tests {
     }
 
     fn cuboid(a: f64, b: f64, c: f64) -> Polyhedron {
-        let mut pts = Vec::new();
-        for x in [-a / 2.0, a / 2.0] {
-            for y in [-b / 2.0, b / 2.0] {
-                for z in [-c / 2.0, c / 2.0] {
-                    pts.push(Vec3::new(x, y, z));
-                }
-            }
-        }
-        convex_hull(&pts).unwrap()
+        Polyhedron::cuboid(a, b, c).unwrap()
     }
 
     /// Issue 6 round trip, box: 60 × 40 × 20 mm at 0.5 mm pixels: the three views determine a

@@ -1,4 +1,40 @@
-//! Deck fixtures shared by the integration tests (`mod common;`).
+//! What the integration tests share (`mod common;`): the binary, the repository root, running
+//! a `bloks3d` subcommand, and deck fixtures. Each test file uses only part of it.
+#![allow(dead_code)]
+
+use std::path::PathBuf;
+use std::process::Command;
+
+/// The `bloks3d` binary under test.
+pub const BIN: &str = env!("CARGO_BIN_EXE_bloks3d");
+
+/// The repository root (decks, libraries and goldens are found from here).
+pub fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// Runs `bloks3d ARGS` in the repository root: (exit code, stdout, stderr).
+pub fn run_cmd(args: &[&str]) -> (i32, String, String) {
+    let o = Command::new(BIN)
+        .args(args)
+        .current_dir(root())
+        .output()
+        .expect("spawn bloks3d");
+    (
+        o.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&o.stdout).into_owned(),
+        String::from_utf8_lossy(&o.stderr).into_owned(),
+    )
+}
+
+/// The `state_hash:` value a run or inspect printed.
+pub fn hash_of(stdout: &str) -> String {
+    stdout
+        .lines()
+        .find_map(|l| l.strip_prefix("state_hash: "))
+        .unwrap_or_else(|| panic!("no state_hash line in {stdout:?}"))
+        .to_string()
+}
 
 /// GENB FILE text for free cubes of half-size `h` at the given centroids (cube.lib topology).
 pub fn cubes(h: f64, at: &[(f64, f64, f64)]) -> String {
