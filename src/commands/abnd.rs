@@ -126,9 +126,6 @@ impl Command for Abnd {
         }
         s.log("ABND", &format!("added boundaries {}", added.join(" ")))
     }
-    fn name(&self) -> &'static str {
-        "ABND"
-    }
     fn validate(&self, cx: &mut Validate<'_>) {
         if !cx.need_init() {
             return;
@@ -186,4 +183,6 @@ pub const SPEC: CommandSpec = CommandSpec {
     about: "add infinite boundary planes, with optional motions",
     parse,
     refused: None,
+    unparsed: super::Unparsed::ForgetsCounts,
+    leftover_help: None,
 };

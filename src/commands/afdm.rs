@@ -69,9 +69,6 @@ impl Command for Afdm {
             &format!("{} force replacements scheduled", self.records.len()),
         )
     }
-    fn name(&self) -> &'static str {
-        "AFDM"
-    }
     fn validate(&self, cx: &mut Validate<'_>) {
         if !cx.need_init() {
             return;
@@ -117,4 +114,6 @@ pub const SPEC: CommandSpec = CommandSpec {
     about: "(later) replace blocks' constant forces at given cycles",
     parse,
     refused: None,
+    unparsed: super::Unparsed::ForgetsCounts,
+    leftover_help: None,
 };

@@ -60,9 +60,6 @@ impl Command for Afrc {
             ),
         )
     }
-    fn name(&self) -> &'static str {
-        "AFRC"
-    }
     fn validate(&self, cx: &mut Validate<'_>) {
         if !cx.need_init() {
             return;
@@ -109,4 +106,6 @@ pub const SPEC: CommandSpec = CommandSpec {
     about: "add a constant force or moment to a rigid individual block from a given cycle",
     parse,
     refused: None,
+    unparsed: super::Unparsed::KeepsCounts,
+    leftover_help: None,
 };

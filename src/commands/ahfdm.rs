@@ -85,9 +85,6 @@ impl Command for Ahfdm {
             &format!("{} harmonic forces scheduled", self.records.len()),
         )
     }
-    fn name(&self) -> &'static str {
-        "AHFDM"
-    }
     fn validate(&self, cx: &mut Validate<'_>) {
         if !cx.need_init() {
             return;
@@ -130,4 +127,6 @@ pub const SPEC: CommandSpec = CommandSpec {
     about: "(later) harmonic forces on blocks from given cycles",
     parse,
     refused: None,
+    unparsed: super::Unparsed::ForgetsCounts,
+    leftover_help: None,
 };

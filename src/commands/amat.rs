@@ -80,9 +80,6 @@ impl Command for Amat {
             &format!("materials {first}..{} added ({n} in all)", n - 1),
         )
     }
-    fn name(&self) -> &'static str {
-        "AMAT"
-    }
     fn validate(&self, cx: &mut Validate<'_>) {
         if !cx.need_init() {
             return;
@@ -111,4 +108,6 @@ pub const SPEC: CommandSpec = CommandSpec {
     about: "add materials and their contact records",
     parse,
     refused: None,
+    unparsed: super::Unparsed::ForgetsCounts,
+    leftover_help: None,
 };

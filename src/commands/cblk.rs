@@ -66,9 +66,6 @@ impl Command for Cblk {
         )?;
         s.write_zero("CBLK")
     }
-    fn name(&self) -> &'static str {
-        "CBLK"
-    }
     fn validate(&self, cx: &mut Validate<'_>) {
         if !cx.need_init() {
             return;
@@ -129,4 +126,6 @@ pub const SPEC: CommandSpec = CommandSpec {
     about: "copy individual blocks n1..n2, translated",
     parse,
     refused: None,
+    unparsed: super::Unparsed::ForgetsCounts,
+    leftover_help: None,
 };

@@ -213,9 +213,6 @@ impl Command for Chng {
         };
         s.log("CHNG", &effect)
     }
-    fn name(&self) -> &'static str {
-        "CHNG"
-    }
     fn validate(&self, cx: &mut Validate<'_>) {
         if !cx.need_init() {
             return;
@@ -354,4 +351,6 @@ pub const SPEC: CommandSpec = CommandSpec {
     about: "change a control parameter (TIMESTEP, CONTACTPROP, TOLERANCE, CTDGRT, GLDGRT, GRAVITY, EDISSIPATION, MATERIALTYPE)",
     parse,
     refused: None,
+    unparsed: super::Unparsed::KeepsCounts,
+    leftover_help: None,
 };

@@ -56,9 +56,6 @@ impl Command for Cmbc {
         }
         s.log("CMBC", &format!("new BCs on masters {}", done.join(", ")))
     }
-    fn name(&self) -> &'static str {
-        "CMBC"
-    }
     fn validate(&self, cx: &mut Validate<'_>) {
         if !cx.need_init() {
             return;
@@ -89,4 +86,6 @@ pub const SPEC: CommandSpec = CommandSpec {
     about: "(later) replace the BCs of masters",
     parse,
     refused: None,
+    unparsed: super::Unparsed::ForgetsCounts,
+    leftover_help: None,
 };

@@ -125,9 +125,6 @@ impl Command for Cnfg {
             ),
         )
     }
-    fn name(&self) -> &'static str {
-        "CNFG"
-    }
     fn validate(&self, cx: &mut Validate<'_>) {
         if cx.st.initialised {
             let at = cx.at;
@@ -213,4 +210,6 @@ pub const SPEC: CommandSpec = CommandSpec {
     about: "change configuration variables (capacities, CP_METHOD, PROBLEMDIMENSION)",
     parse,
     refused: None,
+    unparsed: super::Unparsed::ForgetsCounts,
+    leftover_help: None,
 };

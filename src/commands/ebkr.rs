@@ -61,9 +61,6 @@ impl Command for Ebkr {
             ),
         )
     }
-    fn name(&self) -> &'static str {
-        "EBKR"
-    }
     fn validate(&self, cx: &mut Validate<'_>) {
         if !cx.need_init() {
             return;
@@ -93,4 +90,6 @@ pub const SPEC: CommandSpec = CommandSpec {
     about: "(later) delete individual blocks with a corner inside a box",
     parse,
     refused: None,
+    unparsed: super::Unparsed::ForgetsCounts,
+    leftover_help: None,
 };

@@ -37,9 +37,6 @@ impl Command for Ebnd {
         }
         s.log("EBND", &format!("removed boundaries {}", done.join(" ")))
     }
-    fn name(&self) -> &'static str {
-        "EBND"
-    }
     fn validate(&self, cx: &mut Validate<'_>) {
         if !cx.need_init() {
             return;
@@ -71,4 +68,6 @@ pub const SPEC: CommandSpec = CommandSpec {
     about: "eliminate boundaries (they keep their numbers)",
     parse,
     refused: None,
+    unparsed: super::Unparsed::ForgetsCounts,
+    leftover_help: None,
 };

@@ -82,6 +82,13 @@ fn parse(r: &mut Reader<'_>, cx: &ParseCx<'_>) -> PResult<Box<dyn Command>> {
 }
 
 impl Command for Ehbk {
+    fn form_dialect(&self) -> Option<super::Dialect> {
+        Some(if self.dir.is_some() {
+            super::Dialect::V2017
+        } else {
+            super::Dialect::V2005
+        })
+    }
     /// Deletes individual blocks with any corner coordinate ≥ height along dir (z in the 2005
     /// form; facts §2 EHBK).
     fn apply(&self, s: &mut Session) -> Result<(), RunError> {
@@ -113,9 +120,6 @@ impl Command for Ehbk {
                 doomed.len()
             ),
         )
-    }
-    fn name(&self) -> &'static str {
-        "EHBK"
     }
     fn validate(&self, cx: &mut Validate<'_>) {
         if !cx.need_init() {
@@ -156,4 +160,6 @@ pub const SPEC: CommandSpec = CommandSpec {
     about: "delete individual blocks with any corner above a height (later form: along a direction)",
     parse,
     refused: None,
+    unparsed: super::Unparsed::ForgetsCounts,
+    leftover_help: Some("in the 2005 dialect EHBK reads only a height; the later (2017) form reads a direction line first: see --dialect"),
 };

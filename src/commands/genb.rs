@@ -338,9 +338,6 @@ impl Command for Genb {
         )?;
         s.write_zero("GENB")
     }
-    fn name(&self) -> &'static str {
-        "GENB"
-    }
     fn validate(&self, cx: &mut Validate<'_>) {
         if !cx.need_init() {
             return;
@@ -550,4 +547,6 @@ pub const SPEC: CommandSpec = CommandSpec {
     about: "generate individual blocks (FILE: given in full; LIBRARY: from library prototypes)",
     parse,
     refused: None,
+    unparsed: super::Unparsed::ForgetsCounts,
+    leftover_help: None,
 };

@@ -399,9 +399,6 @@ impl Command for Genm {
         }
         s.write_zero("GENM")
     }
-    fn name(&self) -> &'static str {
-        "GENM"
-    }
     fn validate(&self, cx: &mut Validate<'_>) {
         if !cx.need_init() {
             return;
@@ -546,4 +543,6 @@ pub const SPEC: CommandSpec = CommandSpec {
     about: "generate master blocks (FILE: from existing blocks; LIBRARY: from master prototypes)",
     parse,
     refused: None,
+    unparsed: super::Unparsed::ForgetsCounts,
+    leftover_help: None,
 };

@@ -312,9 +312,6 @@ impl Command for Init {
         }
         s.log("INIT", &effect)
     }
-    fn name(&self) -> &'static str {
-        "INIT"
-    }
     fn validate(&self, cx: &mut Validate<'_>) {
         if cx.st.initialised {
             let at = cx.at;
@@ -512,4 +509,6 @@ pub const SPEC: CommandSpec = CommandSpec {
     about: "initialise materials, contact table, gravity, sizes, gradation, damping and cell grid",
     parse,
     refused: None,
+    unparsed: super::Unparsed::Initialises,
+    leftover_help: None,
 };

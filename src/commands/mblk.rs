@@ -108,9 +108,6 @@ impl Command for Mblk {
             &format!("deleted blocks / new BCs: {}", deleted.join(", ")),
         )
     }
-    fn name(&self) -> &'static str {
-        "MBLK"
-    }
     fn validate(&self, cx: &mut Validate<'_>) {
         if !cx.need_init() {
             return;
@@ -176,4 +173,6 @@ pub const SPEC: CommandSpec = CommandSpec {
     about: "move masters by boundary conditions, or delete individual blocks",
     parse,
     refused: None,
+    unparsed: super::Unparsed::ForgetsCounts,
+    leftover_help: None,
 };

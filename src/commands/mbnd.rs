@@ -65,9 +65,6 @@ impl Command for Mbnd {
             &format!("new BCs on boundaries {}", moved.join(", ")),
         )
     }
-    fn name(&self) -> &'static str {
-        "MBND"
-    }
     fn validate(&self, cx: &mut Validate<'_>) {
         if !cx.need_init() {
             return;
@@ -100,4 +97,6 @@ pub const SPEC: CommandSpec = CommandSpec {
     about: "replace the motions of boundaries",
     parse,
     refused: None,
+    unparsed: super::Unparsed::ForgetsCounts,
+    leftover_help: None,
 };

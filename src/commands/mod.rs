@@ -12,34 +12,25 @@
 //! [`Node::cmd`].
 
 pub mod bc;
+pub mod refused;
 pub mod registry;
 pub mod session;
 
-pub mod abnd;
-pub mod afdm;
-pub mod afrc;
-pub mod ahfdm;
-pub mod amat;
-pub mod cblk;
-pub mod chng;
-pub mod cmbc;
-pub mod cnfg;
-pub mod ebkr;
-pub mod ebnd;
-pub mod ehbk;
-pub mod genb;
-pub mod genm;
-pub mod init;
-pub mod mblk;
-pub mod mbnd;
-pub mod otpc;
-pub mod otsc;
-pub mod refused;
-pub mod rrst;
-pub mod runn;
-pub mod skct;
-pub mod wrst;
-pub mod zvel;
+/// Declares each command's module and the name → command table, in the table's order (which is
+/// the order of suggestions and lists in messages): a new command is its file and one name here.
+macro_rules! commands {
+    ($($m:ident),* $(,)?; refused: $($r:ident),* $(,)?) => {
+        $(pub mod $m;)*
+        /// The name → command table: every command file's `SPEC`, then the refused commands.
+        pub static COMMANDS: &[CommandSpec] = &[$($m::SPEC,)* $(refused::$r,)*];
+    };
+}
+
+commands!(
+    cnfg, init, rrst, wrst, genb, genm, chng, zvel, runn, abnd, ebnd, mbnd, mblk, cblk, amat, afrc,
+    ehbk, skct, ebkr, cmbc, otpc, otsc, afdm, ahfdm;
+    refused: WSNG, MBLKD, RUNSTATIC, RUNDYNAMIC, APIDCF, ACPM
+);
 
 use crate::deck::{DeckWriter, Diag, PResult, Reader, Span, Spanned};
 use std::any::Any;
@@ -105,8 +96,6 @@ impl<T: Command + PartialEq> DynCommand for T {
 
 /// A parsed deck command. One implementation per file in `src/commands/`.
 pub trait Command: fmt::Debug + Send + Sync + DynCommand + 'static {
-    /// The command's name as the original spells it (`INIT`).
-    fn name(&self) -> &'static str;
     /// Checks the values against what the deck has set up before (validation pass; parsing has
     /// already checked the layout).
     fn validate(&self, cx: &mut Validate<'_>);
@@ -117,6 +106,15 @@ pub trait Command: fmt::Debug + Send + Sync + DynCommand + 'static {
     fn fmt_records(&self, w: &mut DeckWriter);
     /// Carries the command out on the session (what the original does, facts §2).
     fn apply(&self, s: &mut Session) -> Result<(), RunError>;
+    /// The restart file the command reads (RRST): stage naming and validation follow it.
+    fn restart_read(&self) -> Option<&Spanned<String>> {
+        None
+    }
+    /// The dialect the record's form is written in, where the two dialects read the command
+    /// differently (EHBK with or without its direction line); `None` when they agree.
+    fn form_dialect(&self) -> Option<Dialect> {
+        None
+    }
 }
 
 /// What the parser of a command may know about the deck so far.
@@ -145,6 +143,23 @@ pub struct CommandSpec {
     pub parse: ParseFn,
     /// `Some(reason)` for a command bloks3d refuses (it is reported, never skipped in silence).
     pub refused: Option<&'static str>,
+    /// What validation assumes after the command failed to parse.
+    pub unparsed: Unparsed,
+    /// Help for numbers left over after the command's records (a form the other dialect reads
+    /// differently).
+    pub leftover_help: Option<&'static str>,
+}
+
+/// What a command that failed to parse would have set up, as validation assumes it, so that one
+/// error does not cascade.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Unparsed {
+    /// It initialises the world (INIT, RRST): the world exists, its counts are unknown.
+    Initialises,
+    /// It changes no counts (ZVEL, RUNN, CHNG, ...): what was known stays known.
+    KeepsCounts,
+    /// It may change counts (materials, blocks, masters, boundaries): they become unknown.
+    ForgetsCounts,
 }
 
 impl fmt::Debug for CommandSpec {

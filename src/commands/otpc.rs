@@ -35,9 +35,6 @@ impl Command for Otpc {
             &format!("block centroids into {} at each plot", self.file.value),
         )
     }
-    fn name(&self) -> &'static str {
-        "OTPC"
-    }
     fn validate(&self, _cx: &mut Validate<'_>) {}
     fn track(&self, _st: &mut DeckState) {}
     fn fmt_records(&self, w: &mut DeckWriter) {
@@ -53,4 +50,6 @@ pub const SPEC: CommandSpec = CommandSpec {
     about: "(later) write block centroids at each plot event",
     parse,
     refused: None,
+    unparsed: super::Unparsed::KeepsCounts,
+    leftover_help: None,
 };

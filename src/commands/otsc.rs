@@ -45,9 +45,6 @@ impl Command for Otsc {
             ),
         )
     }
-    fn name(&self) -> &'static str {
-        "OTSC"
-    }
     fn validate(&self, cx: &mut Validate<'_>) {
         if cx.need_init() {
             cx.block(&self.block, "block");
@@ -69,4 +66,6 @@ pub const SPEC: CommandSpec = CommandSpec {
     about: "(later) write one block's contacts at each print",
     parse,
     refused: None,
+    unparsed: super::Unparsed::KeepsCounts,
+    leftover_help: None,
 };

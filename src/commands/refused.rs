@@ -15,6 +15,8 @@ const fn refused(name: &'static str, layer: Layer, reason: &'static str) -> Comm
         about: reason,
         parse,
         refused: Some(reason),
+        unparsed: super::Unparsed::ForgetsCounts,
+        leftover_help: None,
     }
 }
 

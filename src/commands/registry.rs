@@ -2,45 +2,11 @@
 //! decks one after another in one listing (each with its own job count); the restart base of each
 //! deck (stage). Then the validation pass, the `check` summary and the canonical `fmt` text.
 
-use super::{Command, CommandSpec, DeckState, Dialect, Layer, ParseCx, Validate, refused};
-use super::{abnd, afdm, afrc, ahfdm, amat, cblk, chng, cmbc, cnfg, ebkr, ebnd, ehbk, genb, genm};
-use super::{init, mblk, mbnd, otpc, otsc, rrst, runn, skct, wrst, zvel};
+use super::{Command, CommandSpec, DeckState, Dialect, Layer, ParseCx, Unparsed, Validate, rrst};
 use crate::deck::number::{self, IntPrefix};
 use crate::deck::{DeckWriter, Diag, Reader, SourceFile, Span, Spanned};
 
-/// The name → command table: one line per command.
-pub static COMMANDS: &[CommandSpec] = &[
-    cnfg::SPEC,
-    init::SPEC,
-    rrst::SPEC,
-    wrst::SPEC,
-    genb::SPEC,
-    genm::SPEC,
-    chng::SPEC,
-    zvel::SPEC,
-    runn::SPEC,
-    abnd::SPEC,
-    ebnd::SPEC,
-    mbnd::SPEC,
-    mblk::SPEC,
-    cblk::SPEC,
-    amat::SPEC,
-    afrc::SPEC,
-    ehbk::SPEC,
-    skct::SPEC,
-    ebkr::SPEC,
-    cmbc::SPEC,
-    otpc::SPEC,
-    otsc::SPEC,
-    afdm::SPEC,
-    ahfdm::SPEC,
-    refused::WSNG,
-    refused::MBLKD,
-    refused::RUNSTATIC,
-    refused::RUNDYNAMIC,
-    refused::APIDCF,
-    refused::ACPM,
-];
+pub use super::COMMANDS;
 
 /// The table row of a name as the original spells it.
 pub fn lookup(name: &str) -> Option<&'static CommandSpec> {
@@ -120,9 +86,10 @@ pub struct Stage {
     pub commands: Vec<Node>,
     /// Commands read, including those that failed.
     pub commands_read: usize,
-    /// Commands that failed to parse: (how many parsed commands came before, name). Validation
-    /// treats what they would have set up as unknown, so that one error does not cascade.
-    pub failed: Vec<(usize, &'static str)>,
+    /// Commands that failed to parse: (how many parsed commands came before, its table row).
+    /// Validation assumes what its [`CommandSpec::unparsed`] says, so that one error does not
+    /// cascade.
+    pub failed: Vec<(usize, &'static CommandSpec)>,
     /// The restart base: the original names its restarts `<base>_<cycle>`.
     pub restart_base: String,
     /// Where the base comes from.
@@ -472,8 +439,8 @@ pub fn parse(src: &SourceFile, opts: &ParseOptions) -> (Listing, Vec<Diag>) {
                             n.spec.name, name.value
                         );
                         d = d.with_command(n.spec.name);
-                        if n.spec.name == "EHBK" {
-                            d.help = Some("in the 2005 dialect EHBK reads only a height; the later (2017) form reads a direction line first: see --dialect".into());
+                        if let Some(h) = n.spec.leftover_help {
+                            d.help = Some(h.into());
                         }
                     }
                     diags.push(d);
@@ -535,10 +502,10 @@ pub fn parse(src: &SourceFile, opts: &ParseOptions) -> (Listing, Vec<Diag>) {
             };
             match (spec.parse)(&mut r, &cx) {
                 Ok(cmd) => {
-                    if let Some(rr) = cmd.as_any().downcast_ref::<rrst::Rrst>() {
+                    if let Some(file) = cmd.restart_read() {
                         let continues = stage.commands.is_empty()
                             && number > 1
-                            && rr.base_and_cycle().is_some();
+                            && rrst::split_restart_name(&file.value).is_some();
                         if !continues {
                             forget_counts(&mut state);
                         }
@@ -552,8 +519,8 @@ pub fn parse(src: &SourceFile, opts: &ParseOptions) -> (Listing, Vec<Diag>) {
                 }
                 Err(e) => {
                     diags.push(*e);
-                    stage.failed.push((stage.commands.len(), spec.name));
-                    after_failure(&mut state, spec.name);
+                    stage.failed.push((stage.commands.len(), spec));
+                    after_failure(&mut state, spec);
                     r.recover(wanted.is_some_and(|w| stage.commands_read >= w));
                 }
             }
@@ -630,10 +597,9 @@ fn name_stages(src: &SourceFile, stages: &mut [Stage]) {
     let next_bases: Vec<Option<(String, Span)>> = (0..count)
         .map(|i| {
             let next = stages.get(i + 1)?;
-            let first = next.commands.first()?;
-            let rr = first.get::<rrst::Rrst>()?;
-            let (base, _) = rr.base_and_cycle()?;
-            Some((base.to_string(), rr.file.span))
+            let file = next.commands.first()?.cmd.restart_read()?;
+            let (base, _) = rrst::split_restart_name(&file.value)?;
+            Some((base.to_string(), file.span))
         })
         .collect();
     for (i, st) in stages.iter_mut().enumerate() {
@@ -659,19 +625,19 @@ fn name_stages(src: &SourceFile, stages: &mut [Stage]) {
 fn restore_or_forget(
     state: &mut DeckState,
     prev: Option<&DeckState>,
-    rr: &rrst::Rrst,
+    file: &Spanned<String>,
     prev_base: Option<&str>,
     diags: &mut Vec<Diag>,
 ) {
-    let matched = match (prev, rr.base_and_cycle(), prev_base) {
+    let matched = match (prev, rrst::split_restart_name(&file.value), prev_base) {
         (Some(p), Some((base, n)), Some(pb)) if base == pb => {
             if !p.writes(n) {
                 diags.push(
                     Diag::warning(
-                        rr.file.span,
+                        file.span,
                         format!(
                             "RRST: file: the previous stage does not write '{}': it writes {}",
-                            rr.file.value,
+                            file.value,
                             {
                                 let w = p.written_names();
                                 if w.is_empty() {
@@ -698,16 +664,15 @@ fn restore_or_forget(
     }
 }
 
-/// After a command that failed to parse: what it would have set up is unknown.
-fn after_failure(state: &mut DeckState, name: &str) {
-    if matches!(name, "INIT" | "RRST") {
-        state.initialised = true;
-    }
-    if !matches!(
-        name,
-        "ZVEL" | "RUNN" | "WRST" | "OTPC" | "OTSC" | "CHNG" | "AFRC" | "SKCT"
-    ) {
-        forget_counts(state);
+/// After a command that failed to parse: what it would have set up, as its table row says.
+fn after_failure(state: &mut DeckState, spec: &CommandSpec) {
+    match spec.unparsed {
+        Unparsed::Initialises => {
+            state.initialised = true;
+            forget_counts(state);
+        }
+        Unparsed::ForgetsCounts => forget_counts(state),
+        Unparsed::KeepsCounts => {}
     }
 }
 
@@ -736,10 +701,10 @@ pub fn validate(listing: &Listing) -> (Vec<Diag>, Vec<StageSummary>) {
             state = state.new_process_keep();
         }
         for (ci, node) in stage.commands.iter().enumerate() {
-            for &(_, name) in stage.failed.iter().filter(|f| f.0 == ci) {
-                after_failure(&mut state, name);
+            for &(_, spec) in stage.failed.iter().filter(|f| f.0 == ci) {
+                after_failure(&mut state, spec);
             }
-            if let Some(rr) = node.get::<rrst::Rrst>() {
+            if let Some(rr) = node.cmd.restart_read() {
                 let prev_base = si
                     .checked_sub(1)
                     .map(|p| listing.stages[p].restart_base.as_str());
@@ -758,8 +723,8 @@ pub fn validate(listing: &Listing) -> (Vec<Diag>, Vec<StageSummary>) {
             node.cmd.validate(&mut cx);
             node.cmd.track(&mut state);
         }
-        for &(_, name) in stage.failed.iter().filter(|f| f.0 == stage.commands.len()) {
-            after_failure(&mut state, name);
+        for &(_, spec) in stage.failed.iter().filter(|f| f.0 == stage.commands.len()) {
+            after_failure(&mut state, spec);
         }
         summaries.push(StageSummary {
             number: stage.number,
@@ -799,18 +764,17 @@ pub fn fmt_listing(listing: &Listing) -> String {
     let mut w = DeckWriter::new();
     let uses_later = listing.stages.iter().any(|s| {
         s.commands.iter().any(|n| {
-            n.spec.layer == Layer::Later2017
-                || n.get::<ehbk::Ehbk>().is_some_and(|e| e.dir.is_some())
+            n.spec.layer == Layer::Later2017 || n.cmd.form_dialect() == Some(Dialect::V2017)
         })
     });
-    let uses_2005_ehbk = listing.stages.iter().any(|s| {
+    let uses_2005_form = listing.stages.iter().any(|s| {
         s.commands
             .iter()
-            .any(|n| n.get::<ehbk::Ehbk>().is_some_and(|e| e.dir.is_none()))
+            .any(|n| n.cmd.form_dialect() == Some(Dialect::V2005))
     });
     if uses_later || listing.dialect == Dialect::V2017 {
         w.comment("bloks3d-dialect: 2017");
-    } else if uses_2005_ehbk || listing.dialect == Dialect::V2005 {
+    } else if uses_2005_form || listing.dialect == Dialect::V2005 {
         w.comment("bloks3d-dialect: 2005");
     }
     for (i, st) in listing.stages.iter().enumerate() {

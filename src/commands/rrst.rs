@@ -36,6 +36,9 @@ fn parse(r: &mut Reader<'_>, _cx: &ParseCx<'_>) -> PResult<Box<dyn Command>> {
 }
 
 impl Command for Rrst {
+    fn restart_read(&self) -> Option<&Spanned<String>> {
+        Some(&self.file)
+    }
     /// Replaces the world by the one in a bloks3d restart, found in OUT first, then beside the
     /// deck (facts §2 RRST): TIME = 0, every cell re-detected, no first-step halving from now on.
     fn apply(&self, s: &mut Session) -> Result<(), RunError> {
@@ -92,9 +95,6 @@ impl Command for Rrst {
         }
         s.log("RRST", &effect)
     }
-    fn name(&self) -> &'static str {
-        "RRST"
-    }
     fn validate(&self, cx: &mut Validate<'_>) {
         if cx.st.initialised {
             let at = cx.at;
@@ -121,6 +121,8 @@ pub const SPEC: CommandSpec = CommandSpec {
     about: "read a restart file (replaces INIT)",
     parse,
     refused: None,
+    unparsed: super::Unparsed::Initialises,
+    leftover_help: None,
 };
 
 #[cfg(test)]

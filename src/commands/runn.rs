@@ -180,9 +180,6 @@ impl Command for Runn {
         }
         s.log("RUNN", &effect)
     }
-    fn name(&self) -> &'static str {
-        "RUNN"
-    }
     fn validate(&self, cx: &mut Validate<'_>) {
         cx.need_init();
         cx.positive_int(&self.ncycle, "NCYCLE");
@@ -240,4 +237,6 @@ pub const SPEC: CommandSpec = CommandSpec {
     about: "run NCYCLE cycles, printing, plotting and writing restarts at the given intervals",
     parse,
     refused: None,
+    unparsed: super::Unparsed::KeepsCounts,
+    leftover_help: None,
 };

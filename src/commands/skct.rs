@@ -47,9 +47,6 @@ impl Command for Skct {
             &format!("contacts skipped between materials {text}"),
         )
     }
-    fn name(&self) -> &'static str {
-        "SKCT"
-    }
     fn validate(&self, cx: &mut Validate<'_>) {
         if !cx.need_init() {
             return;
@@ -87,4 +84,6 @@ pub const SPEC: CommandSpec = CommandSpec {
     about: "skip contact detection between material pairs",
     parse,
     refused: None,
+    unparsed: super::Unparsed::KeepsCounts,
+    leftover_help: None,
 };

@@ -27,9 +27,6 @@ impl Command for Wrst {
         let p = s.write_restart(&self.file.value)?;
         s.log("WRST", &format!("wrote restart {}", p.display()))
     }
-    fn name(&self) -> &'static str {
-        "WRST"
-    }
     /// The name must be a plain file name inside OUT ([`plain_name_problem`]).
     ///
     /// [`plain_name_problem`]: crate::io::restart::plain_name_problem
@@ -58,4 +55,6 @@ pub const SPEC: CommandSpec = CommandSpec {
     about: "write a restart file",
     parse,
     refused: None,
+    unparsed: super::Unparsed::KeepsCounts,
+    leftover_help: None,
 };

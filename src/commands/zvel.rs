@@ -18,9 +18,6 @@ impl Command for Zvel {
         s.world("ZVEL")?.zero_velocities();
         s.log("ZVEL", "velocities zeroed")
     }
-    fn name(&self) -> &'static str {
-        "ZVEL"
-    }
     fn validate(&self, cx: &mut Validate<'_>) {
         cx.need_init();
     }
@@ -35,4 +32,6 @@ pub const SPEC: CommandSpec = CommandSpec {
     about: "zero all velocities",
     parse,
     refused: None,
+    unparsed: super::Unparsed::KeepsCounts,
+    leftover_help: None,
 };
