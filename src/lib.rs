@@ -6,6 +6,7 @@
 //! (`geom`, `deck`). The science tools (`shape`, `gradation`, `track`, `stats`) take plain data
 //! and return plain data.
 
+pub mod campaign;
 pub mod cli;
 pub mod commands;
 pub mod contact;

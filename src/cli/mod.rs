@@ -3,6 +3,7 @@
 use clap::{Parser, Subcommand};
 
 pub mod bench;
+pub mod campaign;
 pub mod check;
 pub mod fmt;
 pub mod golden;
@@ -52,6 +53,8 @@ enum Cmd {
     Stats(stats::Args),
     /// Plot the histories of a run folder.
     Plot(plot::Args),
+    /// Replicates and parameter sweeps of a deck template (local pool or Slurm array).
+    Campaign(campaign::Args),
 }
 
 /// Parses the command line, runs the subcommand and returns the process exit status.
@@ -70,6 +73,7 @@ pub fn main() -> i32 {
         Cmd::Track(a) => track::run(a),
         Cmd::Stats(a) => stats::run(a),
         Cmd::Plot(a) => plot::run(a),
+        Cmd::Campaign(a) => campaign::run(a),
     };
     match result {
         Ok(code) => code,

@@ -381,7 +381,7 @@ pub fn read_blocks(path: &Path) -> anyhow::Result<(String, Vec<DrawBlock>)> {
 }
 
 /// The numbers of the DataArray named `name` in a bloks3d ASCII `.vtu`.
-fn vtu_array(text: &str, name: &str) -> anyhow::Result<Vec<f64>> {
+pub fn vtu_array(text: &str, name: &str) -> anyhow::Result<Vec<f64>> {
     let key = format!("Name=\"{name}\"");
     let at = text
         .find(&key)

@@ -1,0 +1,599 @@
+//! Responses: named extractors that read one number from a finished run folder (its
+//! `shear.csv`, `masters.csv`, `history.csv` and VTK blocks, docs/outputs.md). They know
+//! nothing of campaigns, so any tool that compares runs with measurements can use them.
+//!
+//! A response is written `name` or `name(key=value, ...)` (positional values fill the keys in
+//! the order listed by [`KINDS`]). Values are in the units of the run's files: Pa, m, J, s.
+
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+/// Every response kind: name, its keys (in positional order; `?` marks an optional key) and
+/// what it is.
+pub const KINDS: &[(&str, &str, &str)] = &[
+    (
+        "peak_shear_stress",
+        "",
+        "largest shear.csv shear_stress while shearing (shear_displacement > 0), Pa",
+    ),
+    (
+        "peak_shear_displacement",
+        "",
+        "shear_displacement at that peak, m",
+    ),
+    (
+        "shear_stress_at",
+        "mm",
+        "shear_stress at a shear displacement in mm (linear between rows), Pa",
+    ),
+    (
+        "normal_stress_mean",
+        "",
+        "mean shear.csv normal_stress while shearing, Pa",
+    ),
+    (
+        "settlement",
+        "master cycle? loads? hz? from_cycle?",
+        "a master's downward z displacement from its first masters.csv row (or the row at from_cycle) to cycle, or to loads/hz seconds later, m",
+    ),
+    (
+        "air_voids",
+        "x0 y0 z0 x1 y1 z1 cycle?",
+        "1 − (volume of the free blocks whose centroid lies in the box) / (box volume), latest VTK blocks (or at cycle)",
+    ),
+    (
+        "lateral_resistance",
+        "master axis?",
+        "a master's peak horizontal reaction |(fx_mean, fy_mean)| (axis=x or y: one component) over masters.csv, N",
+    ),
+    (
+        "kinetic_energy_final",
+        "",
+        "history.csv kinetic_energy of the last row, J",
+    ),
+    ("blocks", "", "history.csv blocks of the last row"),
+    (
+        "broken_mass",
+        "",
+        "history.csv broken_mass of the last row, kg (needs a run with breakage)",
+    ),
+];
+
+/// Where `settlement` ends.
+#[derive(Clone, Debug, PartialEq)]
+pub enum SettleAt {
+    /// At a cumulative cycle.
+    Cycle(u64),
+    /// `loads` load cycles at `hz` after the reference row.
+    Loads { loads: f64, hz: f64 },
+}
+
+/// A parsed response.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Response {
+    /// Peak shear stress while shearing.
+    PeakShearStress,
+    /// Shear displacement at the peak.
+    PeakShearDisplacement,
+    /// Shear stress at a shear displacement (mm).
+    ShearStressAt { mm: f64 },
+    /// Mean normal stress while shearing.
+    NormalStressMean,
+    /// A master's settlement.
+    Settlement {
+        master: u64,
+        at: SettleAt,
+        from_cycle: Option<u64>,
+    },
+    /// Air voids of an axis-aligned box.
+    AirVoids {
+        lo: [f64; 3],
+        hi: [f64; 3],
+        cycle: Option<u64>,
+    },
+    /// A master's peak horizontal reaction.
+    LateralResistance { master: u64, axis: Option<char> },
+    /// Final kinetic energy.
+    KineticEnergyFinal,
+    /// Final live block count.
+    Blocks,
+    /// Broken mass (breakage runs only).
+    BrokenMass,
+}
+
+/// Why a response could not be read from a run folder.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ResponseError(pub String);
+
+impl fmt::Display for ResponseError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for ResponseError {}
+
+fn err<T>(msg: impl Into<String>) -> Result<T, ResponseError> {
+    Err(ResponseError(msg.into()))
+}
+
+impl Response {
+    /// Parses `name` or `name(k=v, ...)`. The error says what was expected and what was found.
+    pub fn parse(spec: &str) -> Result<Response, String> {
+        let spec = spec.trim();
+        let (name, args) = match spec.find('(') {
+            Some(p) => {
+                let inner = spec[p + 1..]
+                    .strip_suffix(')')
+                    .ok_or_else(|| format!("expected `)` at the end of `{spec}`"))?;
+                (spec[..p].trim(), inner)
+            }
+            None => (spec, ""),
+        };
+        let Some(&(_, keys, _)) = KINDS.iter().find(|k| k.0 == name) else {
+            let known: Vec<&str> = KINDS.iter().map(|k| k.0).collect();
+            return Err(format!(
+                "unknown response `{name}` (known: {})",
+                known.join(", ")
+            ));
+        };
+        let keys: Vec<(&str, bool)> = keys
+            .split_whitespace()
+            .map(|k| match k.strip_suffix('?') {
+                Some(k) => (k, true),
+                None => (k, false),
+            })
+            .collect();
+        let mut vals: Vec<Option<String>> = vec![None; keys.len()];
+        let mut positional = 0;
+        for (n, a) in args.split(',').map(str::trim).enumerate() {
+            if a.is_empty() {
+                if args.trim().is_empty() {
+                    break;
+                }
+                return Err(format!("{name}: empty argument {} in `{spec}`", n + 1));
+            }
+            let (k, v) = match a.split_once('=') {
+                Some((k, v)) => {
+                    let k = k.trim();
+                    let i = keys.iter().position(|x| x.0 == k).ok_or_else(|| {
+                        format!(
+                            "{name}: unknown key `{k}` (keys: {})",
+                            if keys.is_empty() {
+                                "none".to_string()
+                            } else {
+                                keys.iter().map(|x| x.0).collect::<Vec<_>>().join(", ")
+                            }
+                        )
+                    })?;
+                    (i, v.trim())
+                }
+                None => {
+                    if positional >= keys.len() {
+                        return Err(format!(
+                            "{name}: takes {} values, found an extra `{a}`",
+                            keys.len()
+                        ));
+                    }
+                    positional += 1;
+                    (positional - 1, a)
+                }
+            };
+            if vals[k].is_some() {
+                return Err(format!("{name}: `{}` given twice", keys[k].0));
+            }
+            vals[k] = Some(v.to_string());
+        }
+        for (i, (k, opt)) in keys.iter().enumerate() {
+            if !opt && vals[i].is_none() {
+                return Err(format!("{name}: expected a value for `{k}`"));
+            }
+        }
+        let get = |k: &str| -> Option<&str> {
+            keys.iter()
+                .position(|x| x.0 == k)
+                .and_then(|i| vals[i].as_deref())
+        };
+        let num = |k: &str| -> Result<Option<f64>, String> {
+            get(k)
+                .map(|v| {
+                    v.parse::<f64>()
+                        .ok()
+                        .filter(|x| x.is_finite())
+                        .ok_or_else(|| format!("{name}: {k}: expected a number, found `{v}`"))
+                })
+                .transpose()
+        };
+        let count = |k: &str| -> Result<Option<u64>, String> {
+            get(k)
+                .map(|v| {
+                    v.parse::<u64>().map_err(|_| {
+                        format!("{name}: {k}: expected a whole number ≥ 0, found `{v}`")
+                    })
+                })
+                .transpose()
+        };
+        let req = |v: Option<f64>| v.unwrap_or(f64::NAN);
+        Ok(match name {
+            "peak_shear_stress" => Response::PeakShearStress,
+            "peak_shear_displacement" => Response::PeakShearDisplacement,
+            "shear_stress_at" => Response::ShearStressAt {
+                mm: req(num("mm")?),
+            },
+            "normal_stress_mean" => Response::NormalStressMean,
+            "settlement" => {
+                let master = count("master")?.unwrap_or(0);
+                let at = match (count("cycle")?, num("loads")?, num("hz")?) {
+                    (Some(c), None, None) => SettleAt::Cycle(c),
+                    (None, Some(loads), Some(hz)) if hz > 0.0 && loads >= 0.0 => {
+                        SettleAt::Loads { loads, hz }
+                    }
+                    (None, Some(_), Some(hz)) => {
+                        return Err(format!(
+                            "settlement: expected loads ≥ 0 and hz > 0, found hz = {hz}"
+                        ));
+                    }
+                    _ => {
+                        return Err(
+                            "settlement: expected either cycle=C or both loads=N and hz=F"
+                                .to_string(),
+                        );
+                    }
+                };
+                Response::Settlement {
+                    master,
+                    at,
+                    from_cycle: count("from_cycle")?,
+                }
+            }
+            "air_voids" => {
+                let lo = [req(num("x0")?), req(num("y0")?), req(num("z0")?)];
+                let hi = [req(num("x1")?), req(num("y1")?), req(num("z1")?)];
+                if (0..3).any(|i| hi[i] <= lo[i]) {
+                    return Err(format!(
+                        "air_voids: expected x0 < x1, y0 < y1, z0 < z1, found {lo:?} to {hi:?}"
+                    ));
+                }
+                Response::AirVoids {
+                    lo,
+                    hi,
+                    cycle: count("cycle")?,
+                }
+            }
+            "lateral_resistance" => {
+                let axis = match get("axis") {
+                    None => None,
+                    Some("x") => Some('x'),
+                    Some("y") => Some('y'),
+                    Some(v) => {
+                        return Err(format!(
+                            "lateral_resistance: axis: expected x or y, found `{v}`"
+                        ));
+                    }
+                };
+                Response::LateralResistance {
+                    master: count("master")?.unwrap_or(0),
+                    axis,
+                }
+            }
+            "kinetic_energy_final" => Response::KineticEnergyFinal,
+            "blocks" => Response::Blocks,
+            "broken_mass" => Response::BrokenMass,
+            _ => unreachable!("every name of KINDS is matched"),
+        })
+    }
+
+    /// The response of the run folder `run`.
+    pub fn extract(&self, run: &Path) -> Result<f64, ResponseError> {
+        match self {
+            Response::PeakShearStress => Ok(peak_shear(run)?.1),
+            Response::PeakShearDisplacement => Ok(peak_shear(run)?.0),
+            Response::ShearStressAt { mm } => shear_stress_at(run, *mm),
+            Response::NormalStressMean => {
+                let t = Table::read(&run.join("shear.csv"))?;
+                let (d, n) = (t.col("shear_displacement")?, t.col("normal_stress")?);
+                let v: Vec<f64> = (0..t.rows.len())
+                    .filter(|&r| t.num(r, d).is_ok_and(|x| x > 0.0))
+                    .map(|r| t.num(r, n))
+                    .collect::<Result<_, _>>()?;
+                if v.is_empty() {
+                    return err(format!(
+                        "{}: no row while shearing (shear_displacement > 0)",
+                        t.path.display()
+                    ));
+                }
+                Ok(v.iter().sum::<f64>() / v.len() as f64)
+            }
+            Response::Settlement {
+                master,
+                at,
+                from_cycle,
+            } => settlement(run, *master, at, *from_cycle),
+            Response::AirVoids { lo, hi, cycle } => air_voids(run, *lo, *hi, *cycle),
+            Response::LateralResistance { master, axis } => lateral(run, *master, *axis),
+            Response::KineticEnergyFinal => last_of(run, "kinetic_energy"),
+            Response::Blocks => last_of(run, "blocks"),
+            Response::BrokenMass => {
+                let t = Table::read(&run.join("history.csv"))?;
+                if t.col("broken_mass").is_err() {
+                    return err(format!(
+                        "broken_mass: this run has no breakage ({} has no broken_mass column)",
+                        t.path.display()
+                    ));
+                }
+                last_of(run, "broken_mass")
+            }
+        }
+    }
+}
+
+/// A CSV file of a run folder: header and rows of text.
+struct Table {
+    path: PathBuf,
+    header: Vec<String>,
+    rows: Vec<Vec<String>>,
+}
+
+impl Table {
+    fn read(path: &Path) -> Result<Table, ResponseError> {
+        let text = std::fs::read_to_string(path).map_err(|e| {
+            ResponseError(format!("{}: cannot read: {e}", path.display()))
+        })?;
+        let mut lines = text.lines().filter(|l| !l.trim().is_empty());
+        let header = lines
+            .next()
+            .ok_or_else(|| ResponseError(format!("{}: empty file", path.display())))?
+            .split(',')
+            .map(|h| h.trim().to_string())
+            .collect();
+        let rows = lines
+            .map(|l| l.split(',').map(|v| v.trim().to_string()).collect())
+            .collect();
+        Ok(Table {
+            path: path.to_path_buf(),
+            header,
+            rows,
+        })
+    }
+
+    fn col(&self, name: &str) -> Result<usize, ResponseError> {
+        self.header.iter().position(|h| h == name).ok_or_else(|| {
+            ResponseError(format!(
+                "{}: expected a column `{name}`, found {}",
+                self.path.display(),
+                self.header.join(",")
+            ))
+        })
+    }
+
+    fn num(&self, r: usize, c: usize) -> Result<f64, ResponseError> {
+        let v = self.rows[r].get(c).map_or("", String::as_str);
+        v.parse().map_err(|_| {
+            ResponseError(format!(
+                "{}: row {}: {}: expected a number, found `{v}`",
+                self.path.display(),
+                r + 2,
+                self.header[c]
+            ))
+        })
+    }
+}
+
+/// (displacement, stress) at the peak shear stress while shearing.
+fn peak_shear(run: &Path) -> Result<(f64, f64), ResponseError> {
+    let t = Table::read(&run.join("shear.csv"))?;
+    let (d, s) = (t.col("shear_displacement")?, t.col("shear_stress")?);
+    let mut best: Option<(f64, f64)> = None;
+    for r in 0..t.rows.len() {
+        let x = t.num(r, d)?;
+        let y = t.num(r, s)?;
+        if x > 0.0 && best.is_none_or(|b| y > b.1) {
+            best = Some((x, y));
+        }
+    }
+    best.ok_or_else(|| {
+        ResponseError(format!(
+            "{}: no row while shearing (shear_displacement > 0)",
+            t.path.display()
+        ))
+    })
+}
+
+fn shear_stress_at(run: &Path, mm: f64) -> Result<f64, ResponseError> {
+    let t = Table::read(&run.join("shear.csv"))?;
+    let (d, s) = (t.col("shear_displacement")?, t.col("shear_stress")?);
+    let target = mm * 1e-3;
+    let pts: Vec<(f64, f64)> = (0..t.rows.len())
+        .map(|r| Ok((t.num(r, d)?, t.num(r, s)?)))
+        .collect::<Result<_, ResponseError>>()?;
+    for w in pts.windows(2) {
+        let ((x0, y0), (x1, y1)) = (w[0], w[1]);
+        if x1 > x0 && x0 <= target && target <= x1 {
+            return Ok(y0 + (y1 - y0) * (target - x0) / (x1 - x0));
+        }
+    }
+    let max = pts.iter().map(|p| p.0).fold(f64::NEG_INFINITY, f64::max);
+    err(format!(
+        "shear_stress_at: {}: the shear displacement never reaches {mm} mm (largest {} mm)",
+        t.path.display(),
+        max * 1e3
+    ))
+}
+
+/// Rows of one master in masters.csv.
+fn master_rows(run: &Path, master: u64) -> Result<(Table, Vec<usize>), ResponseError> {
+    let t = Table::read(&run.join("masters.csv"))?;
+    let m = t.col("master")?;
+    let rows: Vec<usize> = (0..t.rows.len())
+        .filter(|&r| t.rows[r].get(m).is_some_and(|v| v == &master.to_string()))
+        .collect();
+    if rows.is_empty() {
+        return err(format!(
+            "{}: no row of master {master}",
+            t.path.display()
+        ));
+    }
+    Ok((t, rows))
+}
+
+/// Linear interpolation of column `y` against column `x` over `rows` at `at`.
+fn interp(t: &Table, rows: &[usize], x: usize, y: usize, at: f64) -> Result<f64, ResponseError> {
+    let mut prev: Option<(f64, f64)> = None;
+    for &r in rows {
+        let (xr, yr) = (t.num(r, x)?, t.num(r, y)?);
+        if xr == at {
+            return Ok(yr);
+        }
+        if let Some((x0, y0)) = prev
+            && x0 < at
+            && at < xr
+        {
+            return Ok(y0 + (yr - y0) * (at - x0) / (xr - x0));
+        }
+        prev = Some((xr, yr));
+    }
+    err(format!(
+        "{}: {} = {at} is outside the rows ({} to {})",
+        t.path.display(),
+        t.header[x],
+        t.num(rows[0], x)?,
+        t.num(rows[rows.len() - 1], x)?
+    ))
+}
+
+fn settlement(
+    run: &Path,
+    master: u64,
+    at: &SettleAt,
+    from_cycle: Option<u64>,
+) -> Result<f64, ResponseError> {
+    let (t, rows) = master_rows(run, master)?;
+    let (c, time, z) = (t.col("cycle")?, t.col("time")?, t.col("z")?);
+    let (z0, t0) = match from_cycle {
+        None => (t.num(rows[0], z)?, t.num(rows[0], time)?),
+        Some(fc) => (
+            interp(&t, &rows, c, z, fc as f64)?,
+            interp(&t, &rows, c, time, fc as f64)?,
+        ),
+    };
+    let z1 = match at {
+        SettleAt::Cycle(cy) => interp(&t, &rows, c, z, *cy as f64)?,
+        SettleAt::Loads { loads, hz } => interp(&t, &rows, time, z, t0 + loads / hz)?,
+    };
+    Ok(z0 - z1)
+}
+
+fn lateral(run: &Path, master: u64, axis: Option<char>) -> Result<f64, ResponseError> {
+    let (t, rows) = master_rows(run, master)?;
+    let (fx, fy) = (t.col("fx_mean")?, t.col("fy_mean")?);
+    let mut best = f64::NEG_INFINITY;
+    for &r in &rows {
+        let (x, y) = (t.num(r, fx)?, t.num(r, fy)?);
+        let v = match axis {
+            Some('x') => x.abs(),
+            Some(_) => y.abs(),
+            None => x.hypot(y),
+        };
+        best = best.max(v);
+    }
+    Ok(best)
+}
+
+fn last_of(run: &Path, column: &str) -> Result<f64, ResponseError> {
+    let t = Table::read(&run.join("history.csv"))?;
+    let c = t.col(column)?;
+    if t.rows.is_empty() {
+        return err(format!("{}: no rows", t.path.display()));
+    }
+    t.num(t.rows.len() - 1, c)
+}
+
+/// The blocks file of `run/vtk/blocks.pvd` at `cycle`, or the latest one.
+fn blocks_vtu(run: &Path, cycle: Option<u64>) -> Result<PathBuf, ResponseError> {
+    let pvd = run.join("vtk").join("blocks.pvd");
+    let text = std::fs::read_to_string(&pvd).map_err(|e| {
+        ResponseError(format!(
+            "air_voids: {}: cannot read ({e}); the run needs its VTK series (no --no-vtk)",
+            pvd.display()
+        ))
+    })?;
+    let files: Vec<&str> = text
+        .lines()
+        .filter_map(|l| l.split("file=\"").nth(1).and_then(|r| r.split('"').next()))
+        .collect();
+    let pick = match cycle {
+        None => files.last().copied(),
+        Some(c) => {
+            let want = format!("blocks_{c:09}.vtu");
+            files.iter().copied().find(|f| f.ends_with(&want))
+        }
+    };
+    pick.map(|f| run.join("vtk").join(f)).ok_or_else(|| {
+        ResponseError(match cycle {
+            None => format!("air_voids: {}: no blocks file", pvd.display()),
+            Some(c) => format!("air_voids: {}: no blocks file at cycle {c}", pvd.display()),
+        })
+    })
+}
+
+/// Volume and centroid of a closed polyhedron with outward (counter-clockwise) faces.
+pub fn volume_centroid(corners: &[[f64; 3]], faces: &[Vec<usize>]) -> (f64, [f64; 3]) {
+    let (mut v, mut c) = (0.0, [0.0; 3]);
+    for f in faces {
+        for k in 1..f.len().saturating_sub(1) {
+            let (a, b, d) = (corners[f[0]], corners[f[k]], corners[f[k + 1]]);
+            // Signed volume of the tetrahedron (origin, a, b, d).
+            let vt = (a[0] * (b[1] * d[2] - b[2] * d[1]) - a[1] * (b[0] * d[2] - b[2] * d[0])
+                + a[2] * (b[0] * d[1] - b[1] * d[0]))
+                / 6.0;
+            v += vt;
+            for i in 0..3 {
+                c[i] += vt * (a[i] + b[i] + d[i]) / 4.0;
+            }
+        }
+    }
+    if v != 0.0 {
+        for x in &mut c {
+            *x /= v;
+        }
+    }
+    (v, c)
+}
+
+fn air_voids(
+    run: &Path,
+    lo: [f64; 3],
+    hi: [f64; 3],
+    cycle: Option<u64>,
+) -> Result<f64, ResponseError> {
+    let path = blocks_vtu(run, cycle)?;
+    let (_, blocks) = crate::cli::plot::read_blocks(&path)
+        .map_err(|e| ResponseError(format!("air_voids: {e:#}")))?;
+    let text = std::fs::read_to_string(&path)
+        .map_err(|e| ResponseError(format!("air_voids: {}: {e}", path.display())))?;
+    let master = crate::cli::plot::vtu_array(&text, "master")
+        .map_err(|e| ResponseError(format!("air_voids: {}: {e}", path.display())))?;
+    if master.len() != blocks.len() {
+        return err(format!(
+            "air_voids: {}: expected one `master` value per block",
+            path.display()
+        ));
+    }
+    let mut solid = 0.0;
+    for (b, m) in blocks.iter().zip(&master) {
+        // Pieces of masters (box walls, plates, ties) are not aggregate.
+        if *m >= 0.0 {
+            continue;
+        }
+        let corners: Vec<[f64; 3]> = b.corners.iter().map(|p| [p.x, p.y, p.z]).collect();
+        let (v, c) = volume_centroid(&corners, &b.faces);
+        if (0..3).all(|i| lo[i] <= c[i] && c[i] <= hi[i]) {
+            solid += v;
+        }
+    }
+    let vbox = (hi[0] - lo[0]) * (hi[1] - lo[1]) * (hi[2] - lo[2]);
+    Ok(1.0 - solid / vbox)
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,170 @@
+//! Each response on a small run folder written by hand (the files' layouts of docs/outputs.md).
+
+use super::*;
+use std::fs;
+
+fn folder(files: &[(&str, &str)]) -> tempfile::TempDir {
+    let d = tempfile::tempdir().unwrap();
+    for (name, text) in files {
+        fs::write(d.path().join(name), text).unwrap();
+    }
+    d
+}
+
+fn get(spec: &str, run: &Path) -> Result<f64, ResponseError> {
+    Response::parse(spec).unwrap().extract(run)
+}
+
+const SHEAR: &str = "cycle,time,shear_displacement,shear_stress,normal_stress
+100,0.1,0,900000,150000
+200,0.2,0.001,100000,156000
+300,0.3,0.002,250000,160000
+400,0.3,0.004,200000,158000
+";
+
+const HISTORY: &str = "cycle,time,kinetic_energy,contacts,blocks,max_overlap,unbalanced_force_ratio
+100,0.1,5.5,10,32,0.001,0.5
+200,0.2,0.25,12,31,0.001,0.1
+";
+
+const MASTERS: &str = "cycle,time,master,x,y,z,vx,vy,vz,wx,wy,wz,fx,fy,fz,mx,my,mz,fx_mean,fy_mean,fz_mean
+100,0.1,0,0,0,1.0,0,0,0,0,0,0,0,0,0,0,0,0,3,4,0
+100,0.1,2,0,0,0.5,0,0,0,0,0,0,0,0,0,0,0,0,-10,1,0
+200,0.2,0,0,0,0.9,0,0,0,0,0,0,0,0,0,0,0,0,-6,0,0
+200,0.2,2,0,0,0.4,0,0,0,0,0,0,0,0,0,0,0,0,2,-2,0
+300,0.3,0,0,0,0.7,0,0,0,0,0,0,0,0,0,0,0,0,1,-1,0
+";
+
+#[test]
+fn peak_shear_stress_and_its_displacement_skip_the_plate_impact() {
+    let d = folder(&[("shear.csv", SHEAR)]);
+    // The 900 kPa row is before shearing (displacement 0): not the peak.
+    assert_eq!(get("peak_shear_stress", d.path()), Ok(250000.0));
+    assert_eq!(get("peak_shear_displacement", d.path()), Ok(0.002));
+}
+
+#[test]
+fn shear_stress_at_interpolates_in_mm() {
+    let d = folder(&[("shear.csv", SHEAR)]);
+    assert_eq!(get("shear_stress_at(mm=3)", d.path()), Ok(225000.0));
+    assert_eq!(get("shear_stress_at(2)", d.path()), Ok(250000.0));
+    let e = get("shear_stress_at(5)", d.path()).unwrap_err().0;
+    assert!(e.contains("never reaches 5 mm") && e.contains("largest 4 mm"), "{e}");
+}
+
+#[test]
+fn normal_stress_mean_is_over_shearing_rows() {
+    let d = folder(&[("shear.csv", SHEAR)]);
+    assert_eq!(get("normal_stress_mean", d.path()), Ok(158000.0));
+    // A run without a shear box has no shear.csv: the error names the file.
+    let e = folder(&[]);
+    let m = get("normal_stress_mean", e.path()).unwrap_err().0;
+    assert!(m.contains("shear.csv") && m.contains("cannot read"), "{m}");
+}
+
+#[test]
+fn settlement_at_a_cycle_and_after_a_load_count() {
+    let d = folder(&[("masters.csv", MASTERS)]);
+    let s = get("settlement(master=0, cycle=300)", d.path()).unwrap();
+    assert!((s - 0.3).abs() < 1e-12, "{s}");
+    // Between prints: linear in the cycle.
+    let s = get("settlement(master=0, cycle=250)", d.path()).unwrap();
+    assert!((s - 0.2).abs() < 1e-12, "{s}");
+    let s = get("settlement(master=0, cycle=300, from_cycle=200)", d.path()).unwrap();
+    assert!((s - 0.2).abs() < 1e-12, "{s}");
+    // 2 loads at 20 Hz = 0.1 s after the master's first row (t = 0.1): t = 0.2.
+    let s = get("settlement(master=2, loads=2, hz=20)", d.path()).unwrap();
+    assert!((s - 0.1).abs() < 1e-12, "{s}");
+    let e = get("settlement(master=2, cycle=300)", d.path()).unwrap_err().0;
+    assert!(e.contains("cycle = 300 is outside"), "{e}");
+    let e = get("settlement(master=7, cycle=100)", d.path()).unwrap_err().0;
+    assert!(e.contains("no row of master 7"), "{e}");
+}
+
+#[test]
+fn lateral_resistance_is_the_peak_horizontal_reaction() {
+    let d = folder(&[("masters.csv", MASTERS)]);
+    assert_eq!(get("lateral_resistance(master=0)", d.path()), Ok(6.0));
+    assert_eq!(get("lateral_resistance(master=2, axis=y)", d.path()), Ok(2.0));
+    assert_eq!(get("lateral_resistance(2, x)", d.path()), Ok(10.0));
+}
+
+#[test]
+fn final_kinetic_energy_and_blocks_are_the_last_history_row() {
+    let d = folder(&[("history.csv", HISTORY)]);
+    assert_eq!(get("kinetic_energy_final", d.path()), Ok(0.25));
+    assert_eq!(get("blocks", d.path()), Ok(31.0));
+}
+
+#[test]
+fn broken_mass_without_breakage_is_an_error_not_zero() {
+    let d = folder(&[("history.csv", HISTORY)]);
+    let e = get("broken_mass", d.path()).unwrap_err().0;
+    assert!(e.contains("this run has no breakage"), "{e}");
+    let with = HISTORY
+        .replace("unbalanced_force_ratio\n", "unbalanced_force_ratio,broken_mass\n")
+        .replace("0.001,0.1\n", "0.001,0.1,1.5\n")
+        .replace("0.001,0.5\n", "0.001,0.5,0\n");
+    let d = folder(&[("history.csv", &with)]);
+    assert_eq!(get("broken_mass", d.path()), Ok(1.5));
+}
+
+#[test]
+fn air_voids_of_a_box_from_the_vtk_blocks() {
+    // Two 0.1 m cubes: block 0 (a master's piece, centroid z = 0.05) and block 1 (free, z = 0.149).
+    let snap = crate::io::snapshot::fixture::two_cubes();
+    let d = folder(&[]);
+    let vtk = d.path().join("vtk");
+    fs::create_dir_all(&vtk).unwrap();
+    let mut f = fs::File::create(vtk.join("blocks_000000010.vtu")).unwrap();
+    crate::io::vtk::write_blocks(&mut f, &snap).unwrap();
+    fs::write(
+        vtk.join("blocks.pvd"),
+        "<VTKFile>\n<Collection>\n<DataSet timestep=\"0\" file=\"blocks_000000010.vtu\"/>\n</Collection>\n</VTKFile>\n",
+    )
+    .unwrap();
+    let v = get("air_voids(x0=0.4, y0=0.4, z0=0.1, x1=0.6, y1=0.6, z1=0.2)", d.path()).unwrap();
+    assert!((v - 0.75).abs() < 1e-12, "{v}");
+    // The master's piece does not count as aggregate.
+    let v = get("air_voids(0.4, 0.4, 0, 0.6, 0.6, 0.2)", d.path()).unwrap();
+    assert!((v - 0.875).abs() < 1e-12, "{v}");
+    let v = get("air_voids(0.4, 0.4, 0, 0.6, 0.6, 0.2, cycle=10)", d.path()).unwrap();
+    assert!((v - 0.875).abs() < 1e-12, "{v}");
+    let e = get("air_voids(0.4, 0.4, 0, 0.6, 0.6, 0.2, cycle=11)", d.path()).unwrap_err().0;
+    assert!(e.contains("no blocks file at cycle 11"), "{e}");
+}
+
+#[test]
+fn polyhedron_volume_and_centroid() {
+    let c = [[0., 0., 0.], [2., 0., 0.], [2., 1., 0.], [0., 1., 0.], [0., 0., 3.], [2., 0., 3.], [2., 1., 3.], [0., 1., 3.]];
+    let f = vec![
+        vec![0, 3, 2, 1],
+        vec![4, 5, 6, 7],
+        vec![0, 1, 5, 4],
+        vec![1, 2, 6, 5],
+        vec![2, 3, 7, 6],
+        vec![3, 0, 4, 7],
+    ];
+    let (v, g) = volume_centroid(&c, &f);
+    assert!((v - 6.0).abs() < 1e-12 && (g[0] - 1.0).abs() < 1e-12 && (g[2] - 1.5).abs() < 1e-12);
+}
+
+#[test]
+fn bad_specs_say_what_was_expected() {
+    let cases = [
+        ("peak_stress", "unknown response `peak_stress`"),
+        ("shear_stress_at", "expected a value for `mm`"),
+        ("shear_stress_at(mm=x)", "mm: expected a number, found `x`"),
+        ("shear_stress_at(5, 6)", "extra `6`"),
+        ("settlement(master=1)", "either cycle=C or both loads=N and hz=F"),
+        ("settlement(master=1, cycle=-3)", "whole number"),
+        ("air_voids(1,1,1,0,2,2)", "x0 < x1"),
+        ("lateral_resistance(master=1, axis=z)", "expected x or y"),
+        ("blocks(x=1)", "unknown key `x`"),
+        ("blocks(", "expected `)`"),
+    ];
+    for (spec, want) in cases {
+        let e = Response::parse(spec).unwrap_err();
+        assert!(e.contains(want), "{spec}: {e}");
+    }
+}
