@@ -91,21 +91,19 @@ pub fn on_path(prog: &str) -> bool {
     })
 }
 
-/// Submits the script with `sbatch --parsable` (and `--wait` when asked); returns the job id.
-pub fn submit(script: &Script, wait: bool) -> anyhow::Result<String> {
-    let mut c = Command::new("sbatch");
-    c.arg("--parsable");
-    if wait {
-        c.arg("--wait");
-    }
-    let o = c.arg(&script.script).output()?;
+/// Submits the script with `sbatch --parsable`; returns the job id.
+pub fn submit(script: &Script) -> anyhow::Result<String> {
+    let o = Command::new("sbatch")
+        .arg("--parsable")
+        .arg(&script.script)
+        .output()?;
     let stdout = String::from_utf8_lossy(&o.stdout);
     let id = stdout
         .lines()
         .find(|l| !l.trim().is_empty())
         .map(|l| l.split(';').next().unwrap_or(l).trim().to_string())
         .unwrap_or_default();
-    if !o.status.success() && !(wait && !id.is_empty()) {
+    if !o.status.success() {
         anyhow::bail!(
             "sbatch {} failed ({}): {}",
             script.script.display(),
@@ -117,4 +115,20 @@ pub fn submit(script: &Script, wait: bool) -> anyhow::Result<String> {
         anyhow::bail!("sbatch printed no job id");
     }
     Ok(id)
+}
+
+/// Waits until `squeue` lists no task of job `id` (polling every second; `sbatch --wait` polls
+/// far more slowly).
+pub fn wait(id: &str) -> anyhow::Result<()> {
+    loop {
+        let o = Command::new("squeue")
+            .args(["-h", "-j", id, "-o", "%i"])
+            .output()?;
+        let listed = String::from_utf8_lossy(&o.stdout);
+        // A finished job leaves the queue (or squeue no longer knows the id).
+        if !o.status.success() || listed.trim().is_empty() {
+            return Ok(());
+        }
+        std::thread::sleep(std::time::Duration::from_secs(1));
+    }
 }

@@ -27,7 +27,7 @@ pub struct Args {
     /// With --slurm: write the script only.
     #[arg(long, requires = "slurm")]
     dry_run: bool,
-    /// With --slurm: wait for the array to finish (`sbatch --wait`), then collect.
+    /// With --slurm: wait until the array has left the queue (squeue), then collect.
     #[arg(long, requires = "slurm")]
     wait: bool,
     /// No progress display.
@@ -127,9 +127,10 @@ pub fn run(args: Args) -> anyhow::Result<i32> {
             );
             return Ok(0);
         }
-        let id = slurm::submit(&s, args.wait)?;
+        let id = slurm::submit(&s)?;
         println!("submitted: job {id}");
         if args.wait {
+            slurm::wait(&id)?;
             return report(&out);
         }
         println!("when it ends: bloks3d campaign collect {}", out.display());
