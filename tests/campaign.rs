@@ -41,7 +41,8 @@ fn campaign(dir: &Path, template: &Path, push: &str, responses: &str) -> PathBuf
     f
 }
 
-const RESPONSES: &str = "ke = \"kinetic_energy_final\"\nblocks = \"blocks\"\nbroken = \"broken_mass\"\n";
+const RESPONSES: &str =
+    "ke = \"kinetic_energy_final\"\nblocks = \"blocks\"\nbroken = \"broken_mass\"\n";
 
 /// campaign.csv without its wall-time column (the one value that is not deterministic).
 fn rows_without_wall(csv: &Path) -> Vec<String> {
@@ -64,15 +65,28 @@ fn members_are_lone_runs_and_a_second_start_skips_them() {
     let tmp = tempfile::tempdir().unwrap();
     let f = campaign(tmp.path(), &template(), "5.0", RESPONSES);
     let out = tmp.path().join("out");
-    let (code, so, se) = run(&["campaign", f.to_str().unwrap(), "--out", out.to_str().unwrap(), "--jobs", "2"]);
+    let (code, so, se) = run(&[
+        "campaign",
+        f.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--jobs",
+        "2",
+    ]);
     assert_eq!(code, 0, "{so}\n{se}");
     assert!(so.contains("members: 4 done, 0 failed, 0 pending"), "{so}");
     let rows = rows_without_wall(&out.join("campaign.csv"));
-    assert_eq!(rows[0], "member,set,replicate,gravity,push,seed,ke,blocks,broken,state_hash,status,message");
+    assert_eq!(
+        rows[0],
+        "member,set,replicate,gravity,push,seed,ke,blocks,broken,state_hash,status,message"
+    );
     assert_eq!(rows.len(), 5);
     // broken_mass: no breakage in this engine, so an empty cell and the reason, never a zero.
     for r in &rows[1..] {
-        assert!(r.contains(",done,broken: broken_mass: this run has no breakage"), "{r}");
+        assert!(
+            r.contains(",done,broken: broken_mass: this run has no breakage"),
+            "{r}"
+        );
         assert!(r.contains(",32,,"), "{r}");
     }
     // A member equals the same deck run alone with the same seed.
@@ -80,13 +94,28 @@ fn members_are_lone_runs_and_a_second_start_skips_them() {
     let alone = tmp.path().join("alone");
     let lib = root().join("libraries/poly12.lib");
     let (code, so, se) = run(&[
-        "run", m.join("drop.deck").to_str().unwrap(), "--out", alone.to_str().unwrap(),
-        "--seed", "20101", "--library", lib.to_str().unwrap(), "--quiet",
+        "run",
+        m.join("drop.deck").to_str().unwrap(),
+        "--out",
+        alone.to_str().unwrap(),
+        "--seed",
+        "20101",
+        "--library",
+        lib.to_str().unwrap(),
+        "--quiet",
     ]);
     assert_eq!(code, 0, "{se}");
     let rec = std::fs::read_to_string(m.join("member.toml")).unwrap();
-    let hash = so.lines().last().unwrap().strip_prefix("state_hash: ").unwrap();
-    assert!(rec.contains(&format!("state_hash = \"{hash}\"")), "{rec} vs {hash}");
+    let hash = so
+        .lines()
+        .last()
+        .unwrap()
+        .strip_prefix("state_hash: ")
+        .unwrap();
+    assert!(
+        rec.contains(&format!("state_hash = \"{hash}\"")),
+        "{rec} vs {hash}"
+    );
     for file in ["history.csv", "masters.csv"] {
         assert_eq!(
             std::fs::read(m.join(file)).unwrap(),
@@ -103,10 +132,21 @@ fn members_are_lone_runs_and_a_second_start_skips_them() {
     assert!(lo < mean && mean < hi, "{sum}");
     assert!(out.join("plots/ke_vs_gravity.png").is_file());
     // Started again: every member is skipped and the results are the same.
-    let (code, so, _) = run(&["campaign", f.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    let (code, so, _) = run(&[
+        "campaign",
+        f.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
     assert_eq!(code, 0);
-    assert!(so.contains("pool: 0 run now, 0 failed, 4 already done"), "{so}");
-    assert_eq!(std::fs::read_to_string(out.join("summary.csv")).unwrap(), sum);
+    assert!(
+        so.contains("pool: 0 run now, 0 failed, 4 already done"),
+        "{so}"
+    );
+    assert_eq!(
+        std::fs::read_to_string(out.join("summary.csv")).unwrap(),
+        sum
+    );
 }
 
 /// Processes whose command line mentions `needle`.
@@ -131,17 +171,39 @@ fn killed_campaign_resumes_to_the_same_rows() {
         .unwrap()
         .replace("RUNN\n1500 100 500 500", "RUNN\n12000 100 1000 500")
         .replace("dropq_1500", "dropq_12000")
-        .replace("../../libraries", root().join("libraries").to_str().unwrap());
+        .replace(
+            "../../libraries",
+            root().join("libraries").to_str().unwrap(),
+        );
     let t = tmp.path().join("long.deck.in");
     std::fs::write(&t, text).unwrap();
-    let f = campaign(tmp.path(), &t, "5.0", "ke = \"kinetic_energy_final\"\nblocks = \"blocks\"\n");
+    let f = campaign(
+        tmp.path(),
+        &t,
+        "5.0",
+        "ke = \"kinetic_energy_final\"\nblocks = \"blocks\"\n",
+    );
     let clean = tmp.path().join("clean");
-    let (code, so, se) = run(&["campaign", f.to_str().unwrap(), "--out", clean.to_str().unwrap(), "--jobs", "2"]);
+    let (code, so, se) = run(&[
+        "campaign",
+        f.to_str().unwrap(),
+        "--out",
+        clean.to_str().unwrap(),
+        "--jobs",
+        "2",
+    ]);
     assert_eq!(code, 0, "{so}\n{se}");
 
     let killed = tmp.path().join("killed");
     let mut child = Command::new(bin())
-        .args(["campaign", f.to_str().unwrap(), "--out", killed.to_str().unwrap(), "--jobs", "2"])
+        .args([
+            "campaign",
+            f.to_str().unwrap(),
+            "--out",
+            killed.to_str().unwrap(),
+            "--jobs",
+            "2",
+        ])
         .stdout(Stdio::null())
         .stderr(Stdio::null())
         .spawn()
@@ -149,15 +211,25 @@ fn killed_campaign_resumes_to_the_same_rows() {
     // Kill once a member has written a restart mid-RUNN and is not done.
     let t0 = Instant::now();
     let mid_run = |d: &Path| {
-        std::fs::read_dir(d).into_iter().flatten().flatten().any(|e| {
-            let m = e.path();
-            !m.join("member.toml").exists()
-                && (1..12).any(|k| m.join(format!("dropq_{}", k * 500)).is_file())
-        })
+        std::fs::read_dir(d)
+            .into_iter()
+            .flatten()
+            .flatten()
+            .any(|e| {
+                let m = e.path();
+                !m.join("member.toml").exists()
+                    && (1..12).any(|k| m.join(format!("dropq_{}", k * 500)).is_file())
+            })
     };
     while !mid_run(&killed) {
-        assert!(t0.elapsed() < Duration::from_secs(120), "no member restart appeared");
-        assert!(child.try_wait().unwrap().is_none(), "the campaign ended before the kill");
+        assert!(
+            t0.elapsed() < Duration::from_secs(120),
+            "no member restart appeared"
+        );
+        assert!(
+            child.try_wait().unwrap().is_none(),
+            "the campaign ended before the kill"
+        );
         std::thread::sleep(Duration::from_millis(2));
     }
     child.kill().unwrap(); // SIGKILL
@@ -167,13 +239,24 @@ fn killed_campaign_resumes_to_the_same_rows() {
     let left = processes_with(killed.to_str().unwrap());
     assert!(left.is_empty(), "orphan members: {left:?}");
 
-    let (code, so, se) = run(&["campaign", f.to_str().unwrap(), "--out", killed.to_str().unwrap(), "--jobs", "2", "--quiet"]);
+    let (code, so, se) = run(&[
+        "campaign",
+        f.to_str().unwrap(),
+        "--out",
+        killed.to_str().unwrap(),
+        "--jobs",
+        "2",
+        "--quiet",
+    ]);
     assert_eq!(code, 0, "{so}\n{se}");
     let logs: String = ["s0-r0", "s0-r1", "s1-r0", "s1-r1"]
         .iter()
         .map(|m| std::fs::read_to_string(killed.join(m).join("member.log")).unwrap_or_default())
         .collect();
-    assert!(logs.contains("== bloks3d campaign: resume from"), "no member was resumed");
+    assert!(
+        logs.contains("== bloks3d campaign: resume from"),
+        "no member was resumed"
+    );
     assert_eq!(
         std::fs::read_to_string(killed.join("summary.csv")).unwrap(),
         std::fs::read_to_string(clean.join("summary.csv")).unwrap()
@@ -188,35 +271,69 @@ fn killed_campaign_resumes_to_the_same_rows() {
 fn a_failed_member_is_recorded_and_the_others_finish() {
     let tmp = tempfile::tempdir().unwrap();
     // push = "x" makes an AFRC record that is not a number: that member's deck is invalid.
-    let f = campaign(tmp.path(), &template(), "5.0, \"x\"", "blocks = \"blocks\"\n");
+    let f = campaign(
+        tmp.path(),
+        &template(),
+        "5.0, \"x\"",
+        "blocks = \"blocks\"\n",
+    );
     let out = tmp.path().join("out");
-    let (code, so, se) = run(&["campaign", f.to_str().unwrap(), "--out", out.to_str().unwrap(), "--quiet"]);
+    let (code, so, se) = run(&[
+        "campaign",
+        f.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
     assert_eq!(code, 1, "{so}\n{se}");
     assert!(so.contains("members: 4 done, 4 failed, 0 pending"), "{so}");
     let text = std::fs::read_to_string(out.join("campaign.csv")).unwrap();
     let failed: Vec<&str> = text.lines().filter(|l| l.contains(",failed,")).collect();
     assert_eq!(failed.len(), 4, "{text}");
     for l in failed {
-        assert!(l.contains(",x,") && l.contains("drop.deck") && l.contains("exit status 1"), "{l}");
+        assert!(
+            l.contains(",x,") && l.contains("drop.deck") && l.contains("exit status 1"),
+            "{l}"
+        );
     }
     // The summary still has the good sets; the bad sets have n = 0 and empty cells.
     let sum = std::fs::read_to_string(out.join("summary.csv")).unwrap();
-    assert!(sum.lines().any(|l| l.starts_with("1,-9.81,x,0,,,,")), "{sum}");
-    assert!(sum.lines().any(|l| l.starts_with("0,-9.81,5,2,32,0,32,32")), "{sum}");
+    assert!(
+        sum.lines().any(|l| l.starts_with("1,-9.81,x,0,,,,")),
+        "{sum}"
+    );
+    assert!(
+        sum.lines().any(|l| l.starts_with("0,-9.81,5,2,32,0,32,32")),
+        "{sum}"
+    );
 }
 
 #[test]
 fn bad_campaign_files_are_refused_naming_file_line_and_key() {
     let tmp = tempfile::tempdir().unwrap();
-    let f = campaign(tmp.path(), &template(), "5.0", "ke = \"kinetic_energy_last\"\n");
+    let f = campaign(
+        tmp.path(),
+        &template(),
+        "5.0",
+        "ke = \"kinetic_energy_last\"\n",
+    );
     let (code, so, se) = run(&["campaign", f.to_str().unwrap()]);
     assert_eq!(code, 1, "{so}");
     assert!(
-        se.contains(&format!("{}:8: responses.ke: unknown response `kinetic_energy_last`", f.display())),
+        se.contains(&format!(
+            "{}:8: responses.ke: unknown response `kinetic_energy_last`",
+            f.display()
+        )),
         "{se}"
     );
-    assert!(!tmp.path().join("c").exists(), "nothing is created for a bad file");
+    assert!(
+        !tmp.path().join("c").exists(),
+        "nothing is created for a bad file"
+    );
     let (code, _, se) = run(&["campaign", tmp.path().join("none.toml").to_str().unwrap()]);
     assert_eq!(code, 1);
-    assert!(se.contains("cannot read the campaign file") && se.contains("none.toml"), "{se}");
+    assert!(
+        se.contains("cannot read the campaign file") && se.contains("none.toml"),
+        "{se}"
+    );
 }

@@ -113,11 +113,14 @@ fn write_campaign_csv(plan: &Plan, out: &Path, rows: &[Row]) -> anyhow::Result<(
     Ok(())
 }
 
+/// One response over a set's replicates: (n, mean, sd, Student-t 95% half-width).
+type Stat = (usize, Option<f64>, Option<f64>, Option<f64>);
+
 /// Per parameter set and response: the replicates' values and their interval.
 struct SetSummary {
     set: usize,
     values: Vec<String>,
-    per_response: Vec<(usize, Option<f64>, Option<f64>, Option<f64>)>,
+    per_response: Vec<Stat>,
 }
 
 fn summarise(plan: &Plan, rows: &[Row]) -> anyhow::Result<Vec<SetSummary>> {
@@ -185,7 +188,9 @@ fn plots(plan: &Plan, out: &Path, sum: &[SetSummary]) -> anyhow::Result<()> {
     let dir = out.join("plots");
     for p in &plan.swept {
         let pi = plan.params.iter().position(|x| x == p).unwrap_or(0);
-        let numeric = sum.iter().all(|s| s.values[pi].trim().parse::<f64>().is_ok());
+        let numeric = sum
+            .iter()
+            .all(|s| s.values[pi].trim().parse::<f64>().is_ok());
         if !numeric {
             continue;
         }

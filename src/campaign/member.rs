@@ -116,7 +116,12 @@ pub fn action(m: &MemberPlan, dir: &Path) -> Action {
 /// The child process of an action (not Skip): `bloks3d run` or `bloks3d resume`, stdout into
 /// `stdout.txt`, stderr appended to `member.log`. On Linux the child is killed when the
 /// process that starts it dies (so start it from a thread that outlives it).
-pub fn command(plan: &Plan, m: &MemberPlan, dir: &Path, action: &Action) -> anyhow::Result<Command> {
+pub fn command(
+    plan: &Plan,
+    m: &MemberPlan,
+    dir: &Path,
+    action: &Action,
+) -> anyhow::Result<Command> {
     let exe = std::env::current_exe()?;
     let mut c = Command::new(exe);
     let deck = dir.join(&plan.deck_name);
@@ -130,7 +135,12 @@ pub fn command(plan: &Plan, m: &MemberPlan, dir: &Path, action: &Action) -> anyh
             }
         }
         Action::Resume(r) => {
-            c.arg("resume").arg(r).arg("--deck").arg(&deck).arg("--out").arg(dir);
+            c.arg("resume")
+                .arg(r)
+                .arg("--deck")
+                .arg(&deck)
+                .arg("--out")
+                .arg(dir);
             c.args(["--threads", &threads]);
         }
         Action::Skip(_) => anyhow::bail!("member {} is done: nothing to start", m.id),
@@ -188,7 +198,11 @@ fn die_with_parent(_c: &mut Command) {}
 fn failure_message(dir: &Path, status: ExitStatus) -> String {
     let log = std::fs::read_to_string(dir.join(LOG_FILE)).unwrap_or_default();
     let attempt = log.rsplit("== bloks3d campaign:").next().unwrap_or("");
-    let lines: Vec<&str> = attempt.lines().skip(1).filter(|l| !l.trim().is_empty()).collect();
+    let lines: Vec<&str> = attempt
+        .lines()
+        .skip(1)
+        .filter(|l| !l.trim().is_empty())
+        .collect();
     let why = match status.code() {
         Some(c) => format!("exit status {c}"),
         None => {
@@ -196,7 +210,10 @@ fn failure_message(dir: &Path, status: ExitStatus) -> String {
             format!("killed by signal {}", status.signal().unwrap_or(0))
         }
     };
-    if let Some(i) = lines.iter().rposition(|l| l.trim_start().starts_with("error")) {
+    if let Some(i) = lines
+        .iter()
+        .rposition(|l| l.trim_start().starts_with("error"))
+    {
         let msg: Vec<&str> = lines[i..].iter().take(6).map(|l| l.trim()).collect();
         format!("{} ({why})", msg.join(" "))
     } else if let Some(l) = lines.last() {
@@ -207,7 +224,12 @@ fn failure_message(dir: &Path, status: ExitStatus) -> String {
 }
 
 /// Records the end of an attempt and returns the record.
-pub fn finish(m: &MemberPlan, dir: &Path, status: ExitStatus, wall_s: f64) -> anyhow::Result<Record> {
+pub fn finish(
+    m: &MemberPlan,
+    dir: &Path,
+    status: ExitStatus,
+    wall_s: f64,
+) -> anyhow::Result<Record> {
     let attempts = read_record(dir).map_or(0, |r| r.attempts) + 1;
     let hash = stdout_hash(dir);
     let r = match (status.success(), hash) {

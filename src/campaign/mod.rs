@@ -24,6 +24,9 @@ pub use responses::Response;
 /// The name of the plan file in a campaign's output folder.
 pub const PLAN_FILE: &str = "campaign-plan.toml";
 
+/// A table of parameter values with their spans.
+type ParamTable = indexmap::IndexMap<String, Spanned<toml::Value>>;
+
 /// The campaign file as written (see docs/campaigns.md).
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -34,8 +37,8 @@ struct CampaignFile {
     seed: Option<Spanned<i64>>,
     threads: Option<Spanned<i64>>,
     library: Option<Spanned<String>>,
-    grid: Option<indexmap::IndexMap<String, Spanned<toml::Value>>>,
-    sets: Option<Vec<Spanned<indexmap::IndexMap<String, Spanned<toml::Value>>>>>,
+    grid: Option<ParamTable>,
+    sets: Option<Vec<Spanned<ParamTable>>>,
     responses: Spanned<indexmap::IndexMap<String, Spanned<String>>>,
     slurm: Option<SlurmOptions>,
 }
@@ -192,16 +195,14 @@ impl Campaign {
         })?;
         let holes = template::placeholders(&template, &template_text)?;
 
-        let int = |v: &Option<Spanned<i64>>, key: &str, min: i64, default: i64| {
-            match v {
-                None => Ok(default),
-                Some(s) if *s.get_ref() >= min => Ok(*s.get_ref()),
-                Some(s) => Err(anyhow!(
-                    "{}: {key}: expected an integer ≥ {min}, found {}",
-                    here(&s.span()),
-                    s.get_ref()
-                )),
-            }
+        let int = |v: &Option<Spanned<i64>>, key: &str, min: i64, default: i64| match v {
+            None => Ok(default),
+            Some(s) if *s.get_ref() >= min => Ok(*s.get_ref()),
+            Some(s) => Err(anyhow!(
+                "{}: {key}: expected an integer ≥ {min}, found {}",
+                here(&s.span()),
+                s.get_ref()
+            )),
         };
         let replicates = int(&cf.replicates, "replicates", 1, 1)? as u32;
         let seed = int(
@@ -232,7 +233,10 @@ impl Campaign {
                         "{}: sets: expected the keys of the first set ({}), found {}",
                         here(&set.span()),
                         params.join(", "),
-                        keys.iter().map(|s| s.as_str()).collect::<Vec<_>>().join(", ")
+                        keys.iter()
+                            .map(|s| s.as_str())
+                            .collect::<Vec<_>>()
+                            .join(", ")
                     );
                 }
                 let mut vals = Vec::new();
@@ -369,11 +373,7 @@ impl Campaign {
             Some(l) => {
                 let p = dir.join(l.get_ref());
                 if !p.is_file() {
-                    bail!(
-                        "{}: library: no such file {}",
-                        here(&l.span()),
-                        p.display()
-                    );
+                    bail!("{}: library: no such file {}", here(&l.span()), p.display());
                 }
                 Some(p)
             }

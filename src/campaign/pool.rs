@@ -47,7 +47,12 @@ fn last_progress(dir: &Path) -> String {
         .map(|l| {
             // "cycle N (RUNN a/b): time ..." → "cycle N (RUNN a/b)"
             let l = l.trim();
-            l.split(": time").next().unwrap_or(l).chars().take(70).collect()
+            l.split(": time")
+                .next()
+                .unwrap_or(l)
+                .chars()
+                .take(70)
+                .collect()
         })
         .unwrap_or_default()
 }
@@ -81,8 +86,9 @@ pub fn run(plan: &Plan, out: &Path, jobs: usize, quiet: bool) -> anyhow::Result<
     if report.skipped > 0 {
         total.set_message(format!("{} already done", report.skipped));
     }
-    let member_style = ProgressStyle::with_template("  {spinner} {prefix:.bold} {elapsed:>4} {msg}")
-        .map_err(|e| anyhow::anyhow!("{e}"))?;
+    let member_style =
+        ProgressStyle::with_template("  {spinner} {prefix:.bold} {elapsed:>4} {msg}")
+            .map_err(|e| anyhow::anyhow!("{e}"))?;
     let say = |s: String| {
         if lines {
             eprintln!("{s}");
@@ -101,7 +107,8 @@ pub fn run(plan: &Plan, out: &Path, jobs: usize, quiet: bool) -> anyhow::Result<
             let what = match &a {
                 Action::Resume(r) => format!(
                     "resume from {}",
-                    r.file_name().map_or(String::new(), |n| n.to_string_lossy().into_owned())
+                    r.file_name()
+                        .map_or(String::new(), |n| n.to_string_lossy().into_owned())
                 ),
                 _ => "run".to_string(),
             };

@@ -336,9 +336,8 @@ struct Table {
 
 impl Table {
     fn read(path: &Path) -> Result<Table, ResponseError> {
-        let text = std::fs::read_to_string(path).map_err(|e| {
-            ResponseError(format!("{}: cannot read: {e}", path.display()))
-        })?;
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| ResponseError(format!("{}: cannot read: {e}", path.display())))?;
         let mut lines = text.lines().filter(|l| !l.trim().is_empty());
         let header = lines
             .next()
@@ -428,10 +427,7 @@ fn master_rows(run: &Path, master: u64) -> Result<(Table, Vec<usize>), ResponseE
         .filter(|&r| t.rows[r].get(m).is_some_and(|v| v == &master.to_string()))
         .collect();
     if rows.is_empty() {
-        return err(format!(
-            "{}: no row of master {master}",
-            t.path.display()
-        ));
+        return err(format!("{}: no row of master {master}", t.path.display()));
     }
     Ok((t, rows))
 }

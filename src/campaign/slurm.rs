@@ -39,7 +39,10 @@ pub fn write(plan: &Plan, out: &Path, exe: &Path, name: &str) -> anyhow::Result<
     std::fs::write(&members, list)?;
     let s = &plan.slurm;
     let mut t = String::from("#!/bin/bash\n");
-    t += &format!("# bloks3d campaign {}: one array task per member in members.txt\n", plan.campaign);
+    t += &format!(
+        "# bloks3d campaign {}: one array task per member in members.txt\n",
+        plan.campaign
+    );
     t += &format!("#SBATCH --job-name={name}\n");
     let throttle = s.max_running.map_or(String::new(), |n| format!("%{n}"));
     t += &format!(

@@ -35,7 +35,11 @@ pub fn placeholders(file: &Path, text: &str) -> anyhow::Result<Vec<Placeholder>>
                 j += 1;
             }
             if j == start || b.get(j) != Some(&b'}') {
-                let found: String = text[i..].chars().take(20).take_while(|&c| c != '\n').collect();
+                let found: String = text[i..]
+                    .chars()
+                    .take(20)
+                    .take_while(|&c| c != '\n')
+                    .collect();
                 anyhow::bail!(
                     "{}:{line}: expected a placeholder `${{name}}` (letters, digits, _), found `{found}`",
                     file.display()

@@ -58,7 +58,11 @@ fn report(out: &Path) -> anyhow::Result<i32> {
     for r in c.rows.iter().filter(|r| r.status == "failed") {
         println!("failed: {}: {}", r.id, r.message);
     }
-    for r in c.rows.iter().filter(|r| r.status == "done" && !r.message.is_empty()) {
+    for r in c
+        .rows
+        .iter()
+        .filter(|r| r.status == "done" && !r.message.is_empty())
+    {
         println!("response errors: {}: {}", r.id, r.message);
     }
     println!("members: {done} done, {failed} failed, {pending} pending");
@@ -108,7 +112,12 @@ pub fn run(args: Args) -> anyhow::Result<i32> {
         let name = file
             .file_stem()
             .map_or("campaign".into(), |s| s.to_string_lossy().into_owned());
-        let s = slurm::write(plan, &out, &std::env::current_exe()?, &format!("bloks3d-{name}"))?;
+        let s = slurm::write(
+            plan,
+            &out,
+            &std::env::current_exe()?,
+            &format!("bloks3d-{name}"),
+        )?;
         println!("sbatch script: {}", s.script.display());
         println!("member list: {} ({} tasks)", s.members.display(), s.tasks);
         if s.tasks == 0 {

@@ -27,7 +27,8 @@ const HISTORY: &str = "cycle,time,kinetic_energy,contacts,blocks,max_overlap,unb
 200,0.2,0.25,12,31,0.001,0.1
 ";
 
-const MASTERS: &str = "cycle,time,master,x,y,z,vx,vy,vz,wx,wy,wz,fx,fy,fz,mx,my,mz,fx_mean,fy_mean,fz_mean
+const MASTERS: &str =
+    "cycle,time,master,x,y,z,vx,vy,vz,wx,wy,wz,fx,fy,fz,mx,my,mz,fx_mean,fy_mean,fz_mean
 100,0.1,0,0,0,1.0,0,0,0,0,0,0,0,0,0,0,0,0,3,4,0
 100,0.1,2,0,0,0.5,0,0,0,0,0,0,0,0,0,0,0,0,-10,1,0
 200,0.2,0,0,0,0.9,0,0,0,0,0,0,0,0,0,0,0,0,-6,0,0
@@ -49,7 +50,10 @@ fn shear_stress_at_interpolates_in_mm() {
     assert_eq!(get("shear_stress_at(mm=3)", d.path()), Ok(225000.0));
     assert_eq!(get("shear_stress_at(2)", d.path()), Ok(250000.0));
     let e = get("shear_stress_at(5)", d.path()).unwrap_err().0;
-    assert!(e.contains("never reaches 5 mm") && e.contains("largest 4 mm"), "{e}");
+    assert!(
+        e.contains("never reaches 5 mm") && e.contains("largest 4 mm"),
+        "{e}"
+    );
 }
 
 #[test]
@@ -75,9 +79,13 @@ fn settlement_at_a_cycle_and_after_a_load_count() {
     // 2 loads at 20 Hz = 0.1 s after the master's first row (t = 0.1): t = 0.2.
     let s = get("settlement(master=2, loads=2, hz=20)", d.path()).unwrap();
     assert!((s - 0.1).abs() < 1e-12, "{s}");
-    let e = get("settlement(master=2, cycle=300)", d.path()).unwrap_err().0;
+    let e = get("settlement(master=2, cycle=300)", d.path())
+        .unwrap_err()
+        .0;
     assert!(e.contains("cycle = 300 is outside"), "{e}");
-    let e = get("settlement(master=7, cycle=100)", d.path()).unwrap_err().0;
+    let e = get("settlement(master=7, cycle=100)", d.path())
+        .unwrap_err()
+        .0;
     assert!(e.contains("no row of master 7"), "{e}");
 }
 
@@ -85,7 +93,10 @@ fn settlement_at_a_cycle_and_after_a_load_count() {
 fn lateral_resistance_is_the_peak_horizontal_reaction() {
     let d = folder(&[("masters.csv", MASTERS)]);
     assert_eq!(get("lateral_resistance(master=0)", d.path()), Ok(6.0));
-    assert_eq!(get("lateral_resistance(master=2, axis=y)", d.path()), Ok(2.0));
+    assert_eq!(
+        get("lateral_resistance(master=2, axis=y)", d.path()),
+        Ok(2.0)
+    );
     assert_eq!(get("lateral_resistance(2, x)", d.path()), Ok(10.0));
 }
 
@@ -102,7 +113,10 @@ fn broken_mass_without_breakage_is_an_error_not_zero() {
     let e = get("broken_mass", d.path()).unwrap_err().0;
     assert!(e.contains("this run has no breakage"), "{e}");
     let with = HISTORY
-        .replace("unbalanced_force_ratio\n", "unbalanced_force_ratio,broken_mass\n")
+        .replace(
+            "unbalanced_force_ratio\n",
+            "unbalanced_force_ratio,broken_mass\n",
+        )
         .replace("0.001,0.1\n", "0.001,0.1,1.5\n")
         .replace("0.001,0.5\n", "0.001,0.5,0\n");
     let d = folder(&[("history.csv", &with)]);
@@ -123,20 +137,35 @@ fn air_voids_of_a_box_from_the_vtk_blocks() {
         "<VTKFile>\n<Collection>\n<DataSet timestep=\"0\" file=\"blocks_000000010.vtu\"/>\n</Collection>\n</VTKFile>\n",
     )
     .unwrap();
-    let v = get("air_voids(x0=0.4, y0=0.4, z0=0.1, x1=0.6, y1=0.6, z1=0.2)", d.path()).unwrap();
+    let v = get(
+        "air_voids(x0=0.4, y0=0.4, z0=0.1, x1=0.6, y1=0.6, z1=0.2)",
+        d.path(),
+    )
+    .unwrap();
     assert!((v - 0.75).abs() < 1e-12, "{v}");
     // The master's piece does not count as aggregate.
     let v = get("air_voids(0.4, 0.4, 0, 0.6, 0.6, 0.2)", d.path()).unwrap();
     assert!((v - 0.875).abs() < 1e-12, "{v}");
     let v = get("air_voids(0.4, 0.4, 0, 0.6, 0.6, 0.2, cycle=10)", d.path()).unwrap();
     assert!((v - 0.875).abs() < 1e-12, "{v}");
-    let e = get("air_voids(0.4, 0.4, 0, 0.6, 0.6, 0.2, cycle=11)", d.path()).unwrap_err().0;
+    let e = get("air_voids(0.4, 0.4, 0, 0.6, 0.6, 0.2, cycle=11)", d.path())
+        .unwrap_err()
+        .0;
     assert!(e.contains("no blocks file at cycle 11"), "{e}");
 }
 
 #[test]
 fn polyhedron_volume_and_centroid() {
-    let c = [[0., 0., 0.], [2., 0., 0.], [2., 1., 0.], [0., 1., 0.], [0., 0., 3.], [2., 0., 3.], [2., 1., 3.], [0., 1., 3.]];
+    let c = [
+        [0., 0., 0.],
+        [2., 0., 0.],
+        [2., 1., 0.],
+        [0., 1., 0.],
+        [0., 0., 3.],
+        [2., 0., 3.],
+        [2., 1., 3.],
+        [0., 1., 3.],
+    ];
     let f = vec![
         vec![0, 3, 2, 1],
         vec![4, 5, 6, 7],
@@ -156,7 +185,10 @@ fn bad_specs_say_what_was_expected() {
         ("shear_stress_at", "expected a value for `mm`"),
         ("shear_stress_at(mm=x)", "mm: expected a number, found `x`"),
         ("shear_stress_at(5, 6)", "extra `6`"),
-        ("settlement(master=1)", "either cycle=C or both loads=N and hz=F"),
+        (
+            "settlement(master=1)",
+            "either cycle=C or both loads=N and hz=F",
+        ),
         ("settlement(master=1, cycle=-3)", "whole number"),
         ("air_voids(1,1,1,0,2,2)", "x0 < x1"),
         ("lateral_resistance(master=1, axis=z)", "expected x or y"),
