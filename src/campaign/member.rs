@@ -130,7 +130,7 @@ pub fn command(
         Action::Run => {
             c.arg("run").arg(&deck).arg("--out").arg(dir);
             c.args(["--seed", &m.seed.to_string(), "--threads", &threads]);
-            if let Some(l) = &plan.library {
+            if let Some(l) = &m.library {
                 c.arg("--library").arg(l);
             }
         }

@@ -84,6 +84,8 @@ pub struct MemberPlan {
     pub seed: u64,
     /// The parameter values (in [`Plan::params`] order) as put into the deck.
     pub values: Vec<String>,
+    /// `--library` (absolute), if any.
+    pub library: Option<String>,
 }
 
 /// One response column.
@@ -105,8 +107,6 @@ pub struct Plan {
     pub deck_name: String,
     /// `--threads` of each member.
     pub threads: usize,
-    /// `--library` of each member (absolute), if any.
-    pub library: Option<String>,
     /// Parameter names, in file order (explicit sets' keys first, then the grid's).
     pub params: Vec<String>,
     /// The names of the parameters that take more than one value.
@@ -368,8 +368,8 @@ impl Campaign {
             }
         }
 
-        // The library: the campaign's key, else the template's directive, else the default.
-        let library = match &cf.library {
+        // The campaign's library key, if any (else each member's deck directive or default).
+        let campaign_library = match &cf.library {
             Some(l) => {
                 let p = dir.join(l.get_ref());
                 if !p.is_file() {
@@ -377,18 +377,8 @@ impl Campaign {
                 }
                 Some(p)
             }
-            None => {
-                let d = crate::cli::run::deck_directives(&template, &template_text)?;
-                Some(
-                    d.library
-                        .unwrap_or_else(|| crate::cli::run::default_library(&template)),
-                )
-                .filter(|p| p.is_file())
-            }
+            None => None,
         };
-        let library = library
-            .map(|p| std::fs::canonicalize(&p).unwrap_or(p))
-            .map(|p| p.display().to_string());
 
         let out = match (out, &cf.out) {
             (Some(o), _) => o.to_path_buf(),
@@ -418,6 +408,28 @@ impl Campaign {
                 .zip(set.iter().map(|v| v.text.as_str()))
                 .collect();
             let deck = template::expand(&template, &template_text, &holes, &map)?;
+            // The library: the campaign's key, else the expanded deck's `// bloks3d-library:`
+            // (relative to the template's folder, so `${shape}.lib` sweeps libraries), else the
+            // default library of the template.
+            let library = match &campaign_library {
+                Some(p) => Some(p.clone()),
+                None => {
+                    let d = crate::cli::run::deck_directives(&template, &deck)?;
+                    match d.library {
+                        Some(p) if !p.is_file() => bail!(
+                            "{}: bloks3d-library: no such file {} (parameter set {k})",
+                            template.display(),
+                            p.display()
+                        ),
+                        Some(p) => Some(p),
+                        None => Some(crate::cli::run::default_library(&template))
+                            .filter(|p| p.is_file()),
+                    }
+                }
+            };
+            let library = library
+                .map(|p| std::fs::canonicalize(&p).unwrap_or(p))
+                .map(|p| p.display().to_string());
             for r in 0..replicates {
                 members.push(MemberPlan {
                     id: format!("s{k:0ws$}-r{r:0wr$}"),
@@ -425,6 +437,7 @@ impl Campaign {
                     replicate: r,
                     seed: seed + r as u64,
                     values: set.iter().map(|v| v.text.clone()).collect(),
+                    library: library.clone(),
                 });
                 decks.push(deck.clone());
             }
@@ -436,7 +449,6 @@ impl Campaign {
                 .to_string(),
             deck_name,
             threads,
-            library,
             params,
             swept,
             responses: resp,

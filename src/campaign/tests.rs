@@ -180,3 +180,39 @@ fn unknown_key_and_bad_numbers_name_the_line() {
         "{e}"
     );
 }
+
+#[test]
+fn a_library_directive_may_hold_a_placeholder() {
+    let d = tempfile::tempdir().unwrap();
+    fs::create_dir_all(d.path().join("libs")).unwrap();
+    fs::write(d.path().join("libs/a.lib"), "x").unwrap();
+    fs::write(
+        d.path().join("t.deck.in"),
+        "// bloks3d-library: libs/${shape}.lib\n1\n",
+    )
+    .unwrap();
+    let f = d.path().join("c.toml");
+    fs::write(
+        &f,
+        "deck = \"t.deck.in\"\n[grid]\nshape = [\"a\"]\n[responses]\nb = \"blocks\"\n",
+    )
+    .unwrap();
+    let c = Campaign::read(&f, None).unwrap();
+    let lib = fs::canonicalize(d.path().join("libs/a.lib")).unwrap();
+    assert_eq!(
+        c.plan.members[0].library.as_deref(),
+        Some(lib.to_str().unwrap())
+    );
+    fs::write(
+        &f,
+        "deck = \"t.deck.in\"\n[grid]\nshape = [\"a\", \"b\"]\n[responses]\nb = \"blocks\"\n",
+    )
+    .unwrap();
+    let e = format!("{:#}", Campaign::read(&f, None).unwrap_err());
+    assert!(
+        e.contains("bloks3d-library: no such file")
+            && e.contains("b.lib")
+            && e.contains("parameter set 1"),
+        "{e}"
+    );
+}
