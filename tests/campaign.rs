@@ -232,6 +232,19 @@ fn killed_campaign_resumes_to_the_same_rows() {
         );
         std::thread::sleep(Duration::from_millis(2));
     }
+    // A second campaign on the same folder is refused while the first runs.
+    let (code, _, se) = run(&[
+        "campaign",
+        f.to_str().unwrap(),
+        "--out",
+        killed.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert_eq!(code, 2, "{se}");
+    assert!(
+        se.contains("campaign.lock: another campaign (process"),
+        "{se}"
+    );
     child.kill().unwrap(); // SIGKILL
     child.wait().unwrap();
     // The members die with the campaign: nothing keeps writing into its folders.

@@ -57,8 +57,37 @@ fn last_progress(dir: &Path) -> String {
         .unwrap_or_default()
 }
 
-/// Runs every member of `plan` in `out` that is not done, `jobs` at a time. A member that
-/// fails is recorded and the others go on.
+/// The lock file of a campaign output folder while a local pool runs on it.
+pub const LOCK_FILE: &str = "campaign.lock";
+
+/// Takes `OUT/campaign.lock` (this process's id). A lock left by a process that no longer runs
+/// (a killed campaign) is taken over; one held by a live `bloks3d` process is an error.
+pub fn lock(out: &Path) -> anyhow::Result<()> {
+    let path = out.join(LOCK_FILE);
+    if let Ok(text) = std::fs::read_to_string(&path)
+        && let Ok(pid) = text.trim().parse::<u32>()
+        && pid != std::process::id()
+    {
+        let cmd = std::fs::read(format!("/proc/{pid}/cmdline")).unwrap_or_default();
+        let cmd = String::from_utf8_lossy(&cmd);
+        if cmd.contains("bloks3d") && cmd.contains("campaign") {
+            anyhow::bail!(
+                "{}: another campaign (process {pid}) is running on this folder",
+                path.display()
+            );
+        }
+    }
+    std::fs::write(&path, std::process::id().to_string())?;
+    Ok(())
+}
+
+/// Removes the lock taken by [`lock`].
+pub fn unlock(out: &Path) {
+    let _ = std::fs::remove_file(out.join(LOCK_FILE));
+}
+
+/// Runs every member of `plan` in `out` that is not done, `jobs` at a time (the caller holds
+/// the folder's [`lock`]). A member that fails is recorded and the others go on.
 pub fn run(plan: &Plan, out: &Path, jobs: usize, quiet: bool) -> anyhow::Result<PoolReport> {
     let mut report = PoolReport::default();
     let mut queue: VecDeque<(usize, Action)> = VecDeque::new();

@@ -89,7 +89,7 @@ pub fn run(args: Args) -> anyhow::Result<i32> {
         }
         None => {}
     }
-    let Some(file) = args.campaign else {
+    let Some(file) = args.campaign.clone() else {
         anyhow::bail!("expected a campaign file, or `collect` / `member`");
     };
     let c = match Campaign::read(&file, args.out.as_deref()) {
@@ -99,6 +99,15 @@ pub fn run(args: Args) -> anyhow::Result<i32> {
             return Ok(1);
         }
     };
+    // One campaign process per folder: taken before the member folders are touched.
+    std::fs::create_dir_all(&c.out)?;
+    pool::lock(&c.out)?;
+    let r = launch(&c, &file, &args);
+    pool::unlock(&c.out);
+    r
+}
+
+fn launch(c: &Campaign, file: &Path, args: &Args) -> anyhow::Result<i32> {
     let out = c.prepare()?;
     let plan = &c.plan;
     println!(
