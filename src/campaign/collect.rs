@@ -40,9 +40,9 @@ fn num(v: f64) -> String {
 /// Reads every member of `out`, writes `campaign.csv`, `summary.csv` and the plots.
 pub fn collect(out: &Path) -> anyhow::Result<Collected> {
     let plan = Plan::read(out)?;
-    let responses = plan.parsed_responses()?;
     let mut c = Collected::default();
     for m in &plan.members {
+        let responses = plan.member_responses(m)?;
         let dir = out.join(&m.id);
         let record = member::read_record(&dir);
         let status = record
@@ -64,7 +64,7 @@ pub fn collect(out: &Path) -> anyhow::Result<Collected> {
             message = errs.join("; ");
             c.counts.0 += 1;
         } else {
-            values = vec![None; responses.len()];
+            values = vec![None; plan.responses.len()];
             if status == "failed" {
                 c.counts.1 += 1;
             } else {

@@ -340,8 +340,28 @@ impl Campaign {
         // Responses.
         let mut resp = Vec::new();
         for (name, spec) in cf.responses.get_ref() {
-            Response::parse(spec.get_ref())
-                .map_err(|e| anyhow!("{}: responses.{name}: {e}", here(&spec.span())))?;
+            // A spec may hold placeholders (`settlement(master=2, loads=1000, hz=${hz})`):
+            // it is checked as expanded for every parameter set.
+            let at = here(&spec.span());
+            let holes = template::placeholders(Path::new(&at), spec.get_ref())
+                .map_err(|e| anyhow!("responses.{name}: {e}"))?;
+            for h in &holes {
+                if !params.contains(&h.name) {
+                    bail!(
+                        "{at}: responses.{name}: unknown placeholder ${{{}}}: not a parameter",
+                        h.name
+                    );
+                }
+            }
+            for set in &sets {
+                let map: BTreeMap<&str, &str> = params
+                    .iter()
+                    .map(String::as_str)
+                    .zip(set.iter().map(|v| v.text.as_str()))
+                    .collect();
+                let expanded = template::expand(Path::new(&at), spec.get_ref(), &holes, &map)?;
+                Response::parse(&expanded).map_err(|e| anyhow!("{at}: responses.{name}: {e}"))?;
+            }
             if !name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') {
                 bail!(
                     "{}: responses.{name}: expected a column name of letters, digits and _",
@@ -515,12 +535,21 @@ impl Plan {
             .ok_or_else(|| anyhow!("no member `{id}` in this campaign"))
     }
 
-    /// The parsed responses.
-    pub fn parsed_responses(&self) -> anyhow::Result<Vec<(String, Response)>> {
+    /// The responses of member `m`, placeholders filled with its parameters.
+    pub fn member_responses(&self, m: &MemberPlan) -> anyhow::Result<Vec<(String, Response)>> {
+        let map: BTreeMap<&str, &str> = self
+            .params
+            .iter()
+            .map(String::as_str)
+            .zip(m.values.iter().map(String::as_str))
+            .collect();
         self.responses
             .iter()
             .map(|r| {
-                Response::parse(&r.spec)
+                let f = Path::new(&r.name);
+                let holes = template::placeholders(f, &r.spec)?;
+                let spec = template::expand(f, &r.spec, &holes, &map)?;
+                Response::parse(&spec)
                     .map(|p| (r.name.clone(), p))
                     .map_err(|e| anyhow!("responses.{}: {e}", r.name))
             })

@@ -216,3 +216,27 @@ fn a_library_directive_may_hold_a_placeholder() {
         "{e}"
     );
 }
+
+#[test]
+fn responses_may_hold_placeholders() {
+    let (_d, f) = setup(
+        "deck = \"t.deck.in\"\n[grid]\nstress = [1]\nmu = [5, 10]\n[responses]\ns = \"shear_stress_at(mm=${mu})\"\n",
+    );
+    let c = Campaign::read(&f, None).unwrap();
+    let r = c.plan.member_responses(&c.plan.members[1]).unwrap();
+    assert_eq!(r[0].1, Response::ShearStressAt { mm: 10.0 });
+    let e = error(
+        "deck = \"t.deck.in\"\n[grid]\nstress = [1]\nmu = [5]\n[responses]\ns = \"shear_stress_at(mm=${phi})\"\n",
+    );
+    assert!(
+        e.contains("c.toml:6: responses.s: unknown placeholder ${phi}"),
+        "{e}"
+    );
+    let e = error(
+        "deck = \"t.deck.in\"\n[grid]\nstress = [1]\nmu = [5, \"x\"]\n[responses]\ns = \"shear_stress_at(mm=${mu})\"\n",
+    );
+    assert!(
+        e.contains("c.toml:6: responses.s: shear_stress_at: mm: expected a number, found `x`"),
+        "{e}"
+    );
+}
