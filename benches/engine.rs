@@ -1,6 +1,7 @@
 //! Criterion benchmark of one engine cycle on a dropped pile of random ~24-corner polyhedra
 //! (issue 3 point 9). `cargo bench --bench engine`; `bloks3d bench` prints the full report
 //! (particle-steps/s, time split, memory) on the 2,000-block pile.
+#![allow(missing_docs)] // criterion_group! generates an undocumented public function
 
 use bloks3d::engine::scenario::{PileSpec, dropped_pile};
 use criterion::{Criterion, criterion_group, criterion_main};

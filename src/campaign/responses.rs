@@ -65,7 +65,12 @@ pub enum SettleAt {
     /// At a cumulative cycle.
     Cycle(u64),
     /// `loads` load cycles at `hz` after the reference row.
-    Loads { loads: f64, hz: f64 },
+    Loads {
+        /// Load cycles.
+        loads: f64,
+        /// Load frequency (Hz): cycles of the run per load cycle are 1/(hz·DT).
+        hz: f64,
+    },
 }
 
 /// A parsed response.
@@ -76,23 +81,37 @@ pub enum Response {
     /// Shear displacement at the peak.
     PeakShearDisplacement,
     /// Shear stress at a shear displacement (mm).
-    ShearStressAt { mm: f64 },
+    ShearStressAt {
+        /// Shear displacement (mm).
+        mm: f64,
+    },
     /// Mean normal stress while shearing.
     NormalStressMean,
     /// A master's settlement.
     Settlement {
+        /// The master (its id in masters.csv).
         master: u64,
+        /// Where the settlement is read.
         at: SettleAt,
+        /// The reference row's cycle (default: the master's first row).
         from_cycle: Option<u64>,
     },
     /// Air voids of an axis-aligned box.
     AirVoids {
+        /// Low corner of the box (m).
         lo: [f64; 3],
+        /// High corner of the box (m).
         hi: [f64; 3],
+        /// The VTK snapshot's cycle (default: the last).
         cycle: Option<u64>,
     },
     /// A master's peak horizontal reaction.
-    LateralResistance { master: u64, axis: Option<char> },
+    LateralResistance {
+        /// The master (its id in masters.csv).
+        master: u64,
+        /// One horizontal component (`x` or `y`); default: the horizontal magnitude.
+        axis: Option<char>,
+    },
     /// Final kinetic energy.
     KineticEnergyFinal,
     /// Final live block count.
@@ -563,11 +582,11 @@ fn air_voids(
     cycle: Option<u64>,
 ) -> Result<f64, ResponseError> {
     let path = blocks_vtu(run, cycle)?;
-    let (_, blocks) = crate::cli::plot::read_blocks(&path)
+    let (_, blocks) = crate::io::vtk_read::read_blocks(&path)
         .map_err(|e| ResponseError(format!("air_voids: {e:#}")))?;
     let text = std::fs::read_to_string(&path)
         .map_err(|e| ResponseError(format!("air_voids: {}: {e}", path.display())))?;
-    let master = crate::cli::plot::vtu_array(&text, "master")
+    let master = crate::io::vtk_read::vtu_array(&text, "master")
         .map_err(|e| ResponseError(format!("air_voids: {}: {e}", path.display())))?;
     if master.len() != blocks.len() {
         return err(format!(

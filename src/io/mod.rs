@@ -12,3 +12,4 @@ pub mod runlog;
 pub mod shear;
 pub mod snapshot;
 pub mod vtk;
+pub mod vtk_read;

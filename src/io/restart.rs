@@ -96,7 +96,7 @@ pub enum RestartError {
     },
     /// The restart was written in a format version this build does not read.
     #[error(
-        "{path}: restart format version {found} is not supported by this build (it reads versions 1 to {supported}); it was written by bloks3d {writer}"
+        "{path}: restart format version {found} is not supported by this build (it reads versions {reads}); it was written by bloks3d {writer}"
     )]
     WrongVersion {
         /// The file.
@@ -105,6 +105,8 @@ pub enum RestartError {
         found: u32,
         /// Newest version this build reads.
         supported: u32,
+        /// The versions this build reads ([`READS_VERSIONS`]), as a list.
+        reads: String,
         /// bloks3d version that wrote it, if the header could be read.
         writer: String,
     },
@@ -340,6 +342,11 @@ fn decode_header<'a>(
             path: path.to_path_buf(),
             found: version,
             supported: FORMAT_VERSION,
+            reads: READS_VERSIONS
+                .iter()
+                .map(u32::to_string)
+                .collect::<Vec<_>>()
+                .join(", "),
             writer: header
                 .map(|(h, _)| h.bloks3d_version)
                 .unwrap_or_else(|_| "unknown".into()),
@@ -419,10 +426,13 @@ pub fn read_header_verified(path: &Path) -> Result<RestartHeader, RestartError> 
 }
 
 /// The format version a restart file was written with (after checking it is one this build
-/// reads and that both checksums hold).
+/// reads and that both checksums hold); the file is read once.
 pub fn file_version(path: &Path) -> Result<u32, RestartError> {
-    read_header_verified(path)?;
     let bytes = read_bytes(path)?;
+    let (_, mut r) = decode_header(path, &bytes)?;
+    let plen = r.u64("payload length")?;
+    checked(&mut r, plen, "payload")?;
+    // decode_header has read and accepted the 4 version bytes after the magic.
     let v: [u8; 4] = bytes[MAGIC.len()..MAGIC.len() + 4]
         .try_into()
         .map_err(|_| RestartError::Truncated {
