@@ -434,7 +434,7 @@ impl Campaign {
             let library = match &campaign_library {
                 Some(p) => Some(p.clone()),
                 None => {
-                    let d = crate::cli::run::deck_directives(&template, &deck)?;
+                    let d = crate::interp::directives::deck_directives(&template, &deck)?;
                     match d.library {
                         Some(p) if !p.is_file() => bail!(
                             "{}: bloks3d-library: no such file {} (parameter set {k})",
@@ -442,7 +442,7 @@ impl Campaign {
                             p.display()
                         ),
                         Some(p) => Some(p),
-                        None => Some(crate::cli::run::default_library(&template))
+                        None => Some(crate::interp::directives::default_library(&template))
                             .filter(|p| p.is_file()),
                     }
                 }

@@ -109,7 +109,7 @@ fn resources(path: &Path, src: &SourceFile, listing: &registry::Listing, args: &
         eprintln!("{}: error: {p}", src.name);
         errors += 1;
     }
-    let b = crate::io::budget::estimate(listing, !args.no_vtk);
+    let b = crate::cli::preflight::estimate(listing, !args.no_vtk);
     println!(
         "{}: memory: about {} (largest stage)",
         src.name,

@@ -137,7 +137,7 @@ pub fn budget_problem(listing: &Listing, vtk: bool, allow: bool) -> Option<Strin
     if allow {
         return None;
     }
-    budget::estimate(listing, vtk).over_limit()
+    estimate(listing, vtk).over_limit()
 }
 
 /// Checks that every tracked block has rows in `OUT/blocks.csv` after a run that printed.
@@ -163,4 +163,43 @@ pub fn tracked_rows_problem(out: &Path, track: &[usize]) -> Option<String> {
             seen.len()
         )
     })
+}
+
+/// Estimates a deck's memory and the output of each RUNN (`vtk`: the VTK series is written),
+/// from the counts the deck states (io::budget holds the figures per block and per event).
+pub fn estimate(listing: &Listing, vtk: bool) -> budget::Budget {
+    use crate::commands::{init::Init, runn::Runn};
+    let mut b = budget::Budget::default();
+    let mut blocks_before = 0usize;
+    for (si, stage) in listing.stages.iter().enumerate() {
+        let mut st = DeckState::default();
+        let mut grid_bytes = 0.0;
+        let mut runn_k = 0;
+        let mut most_blocks = blocks_before;
+        for node in &stage.commands {
+            node.cmd.track(&mut st);
+            let blocks = st.blocks.unwrap_or(blocks_before);
+            most_blocks = most_blocks.max(blocks);
+            if let Some(init) = node.get::<Init>() {
+                let n: f64 = init.cells.iter().map(|c| c.value.max(0) as f64).product();
+                grid_bytes = n * budget::GRID_BYTES_PER_CELL;
+            }
+            if let Some(r) = node.get::<Runn>() {
+                runn_k += 1;
+                let rec = [
+                    r.ncycle.value,
+                    r.nprint.value,
+                    r.nplot.value,
+                    r.nrestart.value,
+                ];
+                b.runns
+                    .push(budget::runn_output(si + 1, runn_k, blocks, rec, vtk));
+            }
+        }
+        blocks_before = st.blocks.unwrap_or(blocks_before);
+        b.memory = b
+            .memory
+            .max(grid_bytes + most_blocks as f64 * budget::BYTES_PER_BLOCK);
+    }
+    b
 }

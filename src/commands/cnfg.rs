@@ -8,9 +8,6 @@ use crate::contact::CpMethod;
 use crate::deck::{DeckWriter, PResult, Reader, Spanned};
 
 /// The CNFG keywords, in the original's spelling.
-/// The capacities of the original when CNFG gives none: blocks, masters, boundaries.
-pub const DEFAULT_CAPACITY: (usize, usize, usize) = (50_000, 100, 20);
-
 /// CNFG's keywords, in the original's spelling.
 pub const KEYWORDS: [&str; 5] = [
     "MAXBLOCKNUM",

@@ -3,13 +3,19 @@
 //! (job count, stage after stage, restart bases).
 //!
 //! Adding a command: write `src/commands/<name>.rs` with a record struct implementing
-//! [`Command`] and a `pub const SPEC: CommandSpec`, then add one line to
-//! [`registry::COMMANDS`].
+//! [`Command`] and a `pub const SPEC: CommandSpec`, then add its name to the `commands!` list
+//! below (which declares the module and its row of [`COMMANDS`]).
 //!
 //! **Execution.** Each command's effect is [`Command::apply`], written in the same file as its
 //! parser, acting on a [`session::Session`] (the world, the library, the RNG, the outputs). The
 //! interpreter (`crate::interp`) walks [`registry::Listing::stages`] and calls it on every
 //! [`Node::cmd`].
+//!
+//! **The rule.** A command never touches the engine's state itself: it reads the world through
+//! its accessors (`blocks()`, `params()`, ...) and changes it only through engine methods
+//! (`set_timestep_fraction`, `copy_blocks`, `add_materials`, ...), so that every formula has one
+//! home and an output can never disagree with the physics. The compiler holds the rule: the
+//! world's parts are private to `crate::engine`.
 
 pub mod bc;
 pub mod refused;
@@ -224,7 +230,7 @@ impl Default for DeckState {
             block_nc: Vec::new(),
             masters: None,
             boundaries: None,
-            capacity: cnfg::DEFAULT_CAPACITY,
+            capacity: session::DEFAULT_CAPACITY,
             wrote_zero: false,
             runs: Vec::new(),
             generated: 0,

@@ -25,6 +25,10 @@ use std::path::{Path, PathBuf};
 /// the clock at every GENB LIBRARY; `bloks3d run --seed S` changes it).
 pub const DEFAULT_SEED: u64 = 20100;
 
+/// The capacities of the original when CNFG gives none: blocks, masters, boundaries (facts §2
+/// CNFG).
+pub const DEFAULT_CAPACITY: (usize, usize, usize) = (50_000, 100, 20);
+
 /// Why a deck stopped.
 #[derive(Debug, thiserror::Error)]
 pub enum RunError {
@@ -298,7 +302,7 @@ impl SessionState {
     /// A fresh process of the original (a new stage of a deck): nothing carries over but the
     /// settings, the RNG, the run folder's clock and files, and the restart base.
     pub fn fresh_process(&mut self) {
-        self.capacity = super::cnfg::DEFAULT_CAPACITY;
+        self.capacity = DEFAULT_CAPACITY;
         self.capacity_given = None;
         self.two_d = false;
         self.cp_method = None;
@@ -326,7 +330,7 @@ impl Session {
                 origin: Vec::new(),
                 gradation: Vec::new(),
                 nind: Vec::new(),
-                capacity: super::cnfg::DEFAULT_CAPACITY,
+                capacity: DEFAULT_CAPACITY,
                 capacity_given: None,
                 two_d: false,
                 cp_method: None,

@@ -5,6 +5,8 @@
 //!
 //! [`Command::apply`]: crate::commands::Command::apply
 
+pub mod directives;
+
 use crate::commands::registry::{self, ParseOptions};
 use crate::commands::session::{Progress, RestartPayload, RunError, RunSettings, Session};
 use crate::commands::{Dialect, Listing};

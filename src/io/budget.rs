@@ -3,10 +3,6 @@
 //! (docs/running.md, "Resource guards"). The figures are estimates from the block counts the
 //! deck states; they are meant to catch a deck that asks for 100 GB, not to be exact.
 
-use crate::commands::registry::Listing;
-use crate::commands::runn::Runn;
-use crate::commands::{DeckState, init::Init};
-
 /// Most cells of the INIT neighbour-search grid (2²⁷: 1 GiB of grid).
 pub const MAX_GRID_CELLS: u64 = 1 << 27;
 /// Bytes of the neighbour-search grid per cell (two `u32` tables).
@@ -119,57 +115,39 @@ pub fn human_bytes(bytes: f64) -> String {
     format!("{bytes:.0} B")
 }
 
-/// Estimates a deck's memory and the output of each RUNN (`vtk`: the VTK series is written).
-pub fn estimate(listing: &Listing, vtk: bool) -> Budget {
-    let mut b = Budget::default();
-    let mut blocks_before = 0usize;
-    for (si, stage) in listing.stages.iter().enumerate() {
-        let mut st = DeckState::default();
-        let mut grid_bytes = 0.0;
-        let mut runn_k = 0;
-        let mut most_blocks = blocks_before;
-        for node in &stage.commands {
-            node.cmd.track(&mut st);
-            let blocks = st.blocks.unwrap_or(blocks_before);
-            most_blocks = most_blocks.max(blocks);
-            if let Some(init) = node.get::<Init>() {
-                let n: f64 = init.cells.iter().map(|c| c.value.max(0) as f64).product();
-                grid_bytes = n * GRID_BYTES_PER_CELL;
-            }
-            if let Some(r) = node.get::<Runn>() {
-                runn_k += 1;
-                let every = |v: i64| u64::try_from(v).ok().filter(|&k| k > 0);
-                let n = u64::try_from(r.ncycle.value).unwrap_or(0);
-                let plots = every(r.nplot.value).map_or(0, |k| n / k);
-                let prints = every(r.nprint.value).map_or(0, |k| n / k);
-                let restarts = every(r.nrestart.value).map_or(0, |k| n / k);
-                let nb = blocks as f64;
-                let plot_files = if vtk { plots * VTK_FILES_PER_PLOT } else { 0 };
-                let plot_bytes = if vtk {
-                    plots as f64 * (VTK_BYTES_PER_PLOT + nb * VTK_BYTES_PER_BLOCK)
-                } else {
-                    0.0
-                };
-                let bytes = plot_bytes
-                    + restarts as f64 * (RESTART_BYTES + nb * RESTART_BYTES_PER_BLOCK)
-                    + prints as f64 * PRINT_BYTES;
-                b.runns.push(RunnOutput {
-                    stage: si + 1,
-                    runn: runn_k,
-                    blocks,
-                    plots,
-                    restarts,
-                    files: plot_files + restarts,
-                    bytes,
-                });
-            }
-        }
-        blocks_before = st.blocks.unwrap_or(blocks_before);
-        b.memory = b
-            .memory
-            .max(grid_bytes + most_blocks as f64 * BYTES_PER_BLOCK);
+/// The estimated output of one RUNN of `blocks` blocks from its record `NCYCLE NPRINT NPLOT
+/// NRESTART` (`vtk`: the VTK series is written).
+pub fn runn_output(
+    stage: usize,
+    runn: usize,
+    blocks: usize,
+    [ncycle, nprint, nplot, nrestart]: [i64; 4],
+    vtk: bool,
+) -> RunnOutput {
+    let every = |v: i64| u64::try_from(v).ok().filter(|&k| k > 0);
+    let n = u64::try_from(ncycle).unwrap_or(0);
+    let plots = every(nplot).map_or(0, |k| n / k);
+    let prints = every(nprint).map_or(0, |k| n / k);
+    let restarts = every(nrestart).map_or(0, |k| n / k);
+    let nb = blocks as f64;
+    let plot_files = if vtk { plots * VTK_FILES_PER_PLOT } else { 0 };
+    let plot_bytes = if vtk {
+        plots as f64 * (VTK_BYTES_PER_PLOT + nb * VTK_BYTES_PER_BLOCK)
+    } else {
+        0.0
+    };
+    let bytes = plot_bytes
+        + restarts as f64 * (RESTART_BYTES + nb * RESTART_BYTES_PER_BLOCK)
+        + prints as f64 * PRINT_BYTES;
+    RunnOutput {
+        stage,
+        runn,
+        blocks,
+        plots,
+        restarts,
+        files: plot_files + restarts,
+        bytes,
     }
-    b
 }
 
 #[cfg(test)]
