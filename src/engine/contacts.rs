@@ -16,7 +16,7 @@ use crate::contact::{
     CommonPlane, ContactGeometry, ContactPoint, ContactPoints, DetectParams, PairHistory,
 };
 use crate::geom::Vec3;
-use rayon::prelude::*;
+use super::par::for_each_mut;
 use serde::{Deserialize, Serialize};
 
 /// The persistent state of one candidate pair: its last common plane and points, and its
@@ -343,7 +343,7 @@ impl Contacts {
         let blocks = &bodies.blocks;
         let planes = &bodies.planes;
         let t0 = std::time::Instant::now();
-        self.slots.par_iter_mut().for_each(|s| {
+        for_each_mut(&mut self.slots, |s| {
             let a = &blocks[s.a as usize];
             let found = match s.b {
                 Other::Plane(kp) => {
@@ -390,7 +390,7 @@ impl Contacts {
         let lk = law_constants(model);
         let law = params.law;
         let pairs = &model.pairs;
-        self.slots.par_iter_mut().for_each(|s| {
+        for_each_mut(&mut self.slots, |s| {
             if !s.has_plane {
                 return;
             }

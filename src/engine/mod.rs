@@ -43,6 +43,7 @@ pub mod integrate;
 pub mod law;
 pub mod master;
 pub mod master_bc;
+mod par;
 pub mod params;
 pub mod plane;
 pub mod scenario;

@@ -6,10 +6,10 @@ use super::bodies::Bodies;
 use super::error::EngineError;
 use super::guard;
 use super::integrate::{StepConstants, integrate_block};
+use super::par::for_each_mut;
 use super::params::Model;
 use super::world::{Elimination, World};
 use crate::geom::Vec3;
-use rayon::prelude::*;
 
 /// Step 1: the loads due at cycle `c` of the RUNN, in this order: AFDM replaces the block's
 /// constant force at its cycle; AHFDM sets it to d·(F0 + A(1 − cos 2πf(c − cycle)DT)) from its
@@ -50,7 +50,7 @@ fn apply_scheduled_loads(w: &mut World, c: u64) {
 /// cycle, in parallel over blocks (each block writes only itself). Returns the work of the
 /// non-gravity constant loads over the step (serial, fixed order).
 fn integrate_blocks(bodies: &mut Bodies, model: &Model, sk: &StepConstants) -> f64 {
-    bodies.blocks.par_iter_mut().for_each(|b| {
+    for_each_mut(&mut bodies.blocks, |b| {
         if b.alive && !b.fixed && b.master.is_none() {
             integrate_block(b, sk);
         } else if b.master.is_none() {
