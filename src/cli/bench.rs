@@ -1,7 +1,7 @@
 //! `bloks3d bench`: the engine on a settled pile of random ~24-corner polyhedra (issue 3
 //! point 9). Prints particle-steps per second, contacts per block, the time split between
 //! neighbour search, contact detection, forces and integration, and bytes per block, for each
-//! thread count asked for.
+//! thread count asked for, then the scaling of the rate against the first thread count.
 
 use crate::engine::World;
 use crate::engine::scenario::{PileSpec, dropped_pile};
@@ -111,6 +111,7 @@ pub fn run(args: Args) -> anyhow::Result<i32> {
         settled.slots().len()
     );
     let mut hashes = Vec::new();
+    let mut rates: Vec<(usize, f64)> = Vec::new();
     for &threads in &args.threads {
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
@@ -142,6 +143,17 @@ pub fn run(args: Args) -> anyhow::Result<i32> {
             w.contact_count() as f64 / n.max(1) as f64
         );
         hashes.push((threads, w.state_hash_hex()));
+        rates.push((threads, ps));
+    }
+    // Thread scaling: each count's rate against the first count's, from the same run.
+    if let Some(&(t0, ps0)) = rates.first()
+        && rates.len() > 1
+    {
+        let line: Vec<String> = rates
+            .iter()
+            .map(|&(t, ps)| format!("{t} threads {:.2}x", ps / ps0.max(1e-12)))
+            .collect();
+        println!("scaling against {t0} threads: {}", line.join(", "));
     }
     let m = settled.memory_breakdown();
     let per = |x: usize| x as f64 / n.max(1) as f64;

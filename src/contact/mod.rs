@@ -78,6 +78,12 @@ impl ContactPoints {
             false
         }
     }
+    /// Makes this list equal to `other`, copying only its points (not the whole room).
+    pub fn copy_from(&mut self, other: &ContactPoints) {
+        let n = other.len as usize;
+        self.buf[..n].copy_from_slice(&other.buf[..n]);
+        self.len = other.len;
+    }
     /// Removes every point.
     pub fn clear(&mut self) {
         self.len = 0;

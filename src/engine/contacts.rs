@@ -9,6 +9,7 @@ use super::bodies::Bodies;
 use super::body::{Block, Other};
 use super::detect::detect_blocks;
 use super::law::{ContactLaw, LawConstants, PairForce, PointForce, ShearHistory, SideMotion};
+use super::par::for_each_mut;
 use super::params::{InitParams, Model, PairProps};
 use crate::contact::grid::CellGrid;
 use crate::contact::wall::{WallPlane, centroid_distance, detect_wall};
@@ -16,7 +17,6 @@ use crate::contact::{
     CommonPlane, ContactGeometry, ContactPoint, ContactPoints, DetectParams, PairHistory,
 };
 use crate::geom::Vec3;
-use super::par::for_each_mut;
 use serde::{Deserialize, Serialize};
 
 /// The persistent state of one candidate pair: its last common plane and points, and its

@@ -45,7 +45,11 @@ pub fn detect_blocks(
             false
         }
         ContactState::Real | ContactState::Potential => {
-            *out = r.geometry;
+            // Field by field, the points by their count: the same value as `*out = r.geometry`
+            // without copying the 20-point room (a memcpy of ~700 bytes per pair per cycle).
+            out.plane = r.geometry.plane;
+            out.gap = r.geometry.gap;
+            out.points.copy_from(&r.geometry.points);
             *warm = Some(r.history);
             true
         }
