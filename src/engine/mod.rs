@@ -28,7 +28,8 @@
 //!
 //! Parts and their files: the model (params.rs), bodies (bodies.rs, body.rs, master.rs,
 //! plane.rs), contacts (contacts.rs, detect.rs, law.rs), the cycle (step.rs, integrate.rs,
-//! master_bc.rs, bc.rs), guards (guard.rs, error.rs).
+//! master_bc.rs, bc.rs; par.rs, the one parallel loop, serial on one thread), guards (guard.rs,
+//! error.rs).
 
 pub mod bc;
 pub mod bodies;
