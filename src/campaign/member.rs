@@ -122,6 +122,14 @@ pub fn command(
     dir: &Path,
     action: &Action,
 ) -> anyhow::Result<Command> {
+    // A member of a killed campaign may still be on its way out (its parent's death sends it
+    // SIGKILL): give it a few seconds to let go of its run folder before starting again.
+    let t0 = std::time::Instant::now();
+    while crate::io::runlock::live_holder(dir).is_some()
+        && t0.elapsed() < std::time::Duration::from_secs(10)
+    {
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
     let exe = std::env::current_exe()?;
     let mut c = Command::new(exe);
     let deck = dir.join(&plan.deck_name);

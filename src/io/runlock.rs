@@ -22,10 +22,21 @@ impl Drop for RunLock {
     }
 }
 
-/// True when process `pid` is alive (Linux: `/proc/PID`; elsewhere assumed alive).
+/// True when process `pid` is alive (Linux: `/proc/PID` exists and the process is not a zombie
+/// or dead, state `Z`/`X` in `/proc/PID/stat`: a killed run that nobody has reaped yet holds
+/// nothing; elsewhere assumed alive).
 fn alive(pid: u32) -> bool {
     if cfg!(target_os = "linux") {
-        Path::new(&format!("/proc/{pid}")).exists()
+        match std::fs::read_to_string(format!("/proc/{pid}/stat")) {
+            Ok(stat) => {
+                // `pid (comm) S ...`: the state follows the last ')' (comm may hold spaces).
+                let state = stat
+                    .rsplit_once(')')
+                    .and_then(|(_, rest)| rest.split_whitespace().next());
+                !matches!(state, Some("Z") | Some("X"))
+            }
+            Err(_) => Path::new(&format!("/proc/{pid}")).exists(),
+        }
     } else {
         true
     }
@@ -88,6 +99,16 @@ impl RunLock {
             path.display()
         ))
     }
+}
+
+/// The pid of the live process that holds the lock of run folder `out`, if any.
+pub fn live_holder(out: &Path) -> Option<u32> {
+    let text = std::fs::read_to_string(out.join(LOCK_NAME)).ok()?;
+    let pid = text
+        .lines()
+        .find_map(|l| l.strip_prefix("pid "))
+        .and_then(|p| p.trim().parse::<u32>().ok())?;
+    (pid != std::process::id() && alive(pid)).then_some(pid)
 }
 
 /// `p` made absolute against the working folder (not resolved through links).
