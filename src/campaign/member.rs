@@ -68,7 +68,9 @@ pub fn latest_restart(dir: &Path) -> Option<PathBuf> {
     let mut best: Option<((usize, usize, u64, bool), PathBuf)> = None;
     for e in std::fs::read_dir(dir).ok()?.flatten() {
         let p = e.path();
-        if !p.is_file() {
+        // A name starting with '.' is never a restart: it is a run folder's own file, such as
+        // the temporary a killed run left half-renamed (whole, but not the run's restart).
+        if !p.is_file() || e.file_name().to_string_lossy().starts_with('.') {
             continue;
         }
         // Restarts start with the magic; skip other files before decoding anything.

@@ -2,7 +2,6 @@
 //! run that writes the folder; `OUT/.bloks3d-deck` names the deck that wrote it, so that a
 //! second deck does not mix its results into the first one's (docs/running.md, "Run folders").
 
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
 /// The lock file's name inside OUT.
@@ -50,20 +49,29 @@ impl RunLock {
         std::fs::create_dir_all(out)
             .map_err(|e| format!("cannot create the run folder {}: {e}", out.display()))?;
         let path = out.join(LOCK_NAME);
+        // The lock appears whole or not at all: its text goes into a file of this process, which
+        // is then hard-linked to the lock name (a link fails when the name exists), so no other
+        // run can read a lock without its pid.
+        let mine = out.join(format!("{LOCK_NAME}.{}", std::process::id()));
+        std::fs::write(
+            &mine,
+            format!(
+                "pid {}\ndeck {}\n",
+                std::process::id(),
+                absolute(deck).display()
+            ),
+        )
+        .map_err(|e| format!("{}: {e}", mine.display()))?;
+        let taken = Self::take(out, &path, &mine);
+        let _ = std::fs::remove_file(&mine);
+        taken
+    }
+
+    fn take(out: &Path, path: &Path, mine: &Path) -> Result<RunLock, String> {
+        let path = path.to_path_buf();
         for _ in 0..2 {
-            match std::fs::OpenOptions::new()
-                .write(true)
-                .create_new(true)
-                .open(&path)
-            {
-                Ok(mut f) => {
-                    writeln!(
-                        f,
-                        "pid {}\ndeck {}",
-                        std::process::id(),
-                        absolute(deck).display()
-                    )
-                    .map_err(|e| format!("{}: {e}", path.display()))?;
+            match std::fs::hard_link(mine, &path) {
+                Ok(()) => {
                     return Ok(RunLock { path });
                 }
                 Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => {
@@ -148,7 +156,7 @@ pub fn remove_stale_temporaries(out: &Path) -> Vec<String> {
             .flatten()
             .filter(|e| e.file_type().is_ok_and(|t| t.is_file()))
             .map(|e| e.file_name().to_string_lossy().into_owned())
-            .filter(|n| is_temporary(n))
+            .filter(|n| is_temporary(n) && !written_by_a_live_process(n))
             .collect();
         names.sort();
         for n in names {
@@ -161,6 +169,14 @@ pub fn remove_stale_temporaries(out: &Path) -> Vec<String> {
 }
 
 /// `.NAME.tmp-PID` (an atomic restart write) or `NAME.pvd.tmp` (a collection rewrite).
+/// Whether the temporary `.NAME.tmp-PID` belongs to a process that still runs (it is being
+/// written now, not left behind).
+fn written_by_a_live_process(name: &str) -> bool {
+    name.rsplit_once(".tmp-")
+        .and_then(|(_, pid)| pid.parse::<u32>().ok())
+        .is_some_and(|pid| pid != std::process::id() && alive(pid))
+}
+
 fn is_temporary(name: &str) -> bool {
     let restart_tmp = name.starts_with('.')
         && name.rsplit_once(".tmp-").is_some_and(|(head, pid)| {
