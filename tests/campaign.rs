@@ -6,6 +6,9 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
+mod common;
+use common::rows_without_wall;
+
 fn bin() -> &'static str {
     env!("CARGO_BIN_EXE_bloks3d")
 }
@@ -43,22 +46,6 @@ fn campaign(dir: &Path, template: &Path, push: &str, responses: &str) -> PathBuf
 
 const RESPONSES: &str =
     "ke = \"kinetic_energy_final\"\nblocks = \"blocks\"\nbroken = \"broken_mass\"\n";
-
-/// campaign.csv without its wall-time column (the one value that is not deterministic).
-fn rows_without_wall(csv: &Path) -> Vec<String> {
-    let text = std::fs::read_to_string(csv).unwrap();
-    let mut lines = text.lines();
-    let mut header: Vec<&str> = lines.next().unwrap().split(',').collect();
-    let w = header.iter().position(|h| *h == "wall_s").unwrap();
-    header.remove(w);
-    std::iter::once(header.join(","))
-        .chain(lines.map(|l| {
-            let mut c: Vec<&str> = l.split(',').collect();
-            c.remove(w);
-            c.join(",")
-        }))
-        .collect()
-}
 
 #[test]
 fn members_are_lone_runs_and_a_second_start_skips_them() {

@@ -7,6 +7,9 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::{Duration, Instant};
 
+mod common;
+use common::rows_without_wall;
+
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
@@ -23,22 +26,6 @@ fn slurm_conf() -> Result<String, String> {
     } else {
         Err(String::from_utf8_lossy(&o.stderr).trim().to_string())
     }
-}
-
-/// campaign.csv without its wall-time column.
-fn rows_without_wall(csv: &Path) -> Vec<String> {
-    let text = std::fs::read_to_string(csv).unwrap();
-    let mut lines = text.lines();
-    let mut header: Vec<&str> = lines.next().unwrap().split(',').collect();
-    let w = header.iter().position(|h| *h == "wall_s").unwrap();
-    header.remove(w);
-    std::iter::once(header.join(","))
-        .chain(lines.map(|l| {
-            let mut c: Vec<&str> = l.split(',').collect();
-            c.remove(w);
-            c.join(",")
-        }))
-        .collect()
 }
 
 #[test]

@@ -6,24 +6,7 @@ use std::time::{Duration, Instant};
 
 mod common;
 
-const BIN: &str = env!("CARGO_BIN_EXE_bloks3d");
-
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
-
-fn bloks3d(args: &[&str]) -> (i32, String, String) {
-    let o = Command::new(BIN)
-        .args(args)
-        .current_dir(root())
-        .output()
-        .expect("spawn bloks3d");
-    (
-        o.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&o.stdout).into_owned(),
-        String::from_utf8_lossy(&o.stderr).into_owned(),
-    )
-}
+use common::{BIN, root, run_cmd as bloks3d};
 
 /// decks/drop-quick.deck with line `n` (1-based) replaced, written as `dir/name`.
 fn drop_quick_with(dir: &Path, name: &str, edits: &[(usize, &str)]) -> PathBuf {

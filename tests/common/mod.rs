@@ -59,3 +59,19 @@ pub fn cubes(h: f64, at: &[(f64, f64, f64)]) -> String {
     }
     s
 }
+
+/// campaign.csv without its wall-time column (the one value that is not deterministic).
+pub fn rows_without_wall(csv: &std::path::Path) -> Vec<String> {
+    let text = std::fs::read_to_string(csv).unwrap();
+    let mut lines = text.lines();
+    let mut header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let w = header.iter().position(|h| *h == "wall_s").unwrap();
+    header.remove(w);
+    std::iter::once(header.join(","))
+        .chain(lines.map(|l| {
+            let mut c: Vec<&str> = l.split(',').collect();
+            c.remove(w);
+            c.join(",")
+        }))
+        .collect()
+}
