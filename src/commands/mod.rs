@@ -18,6 +18,9 @@
 //! world's parts are private to `crate::engine`.
 
 pub mod bc;
+pub mod extra_files;
+pub mod force_means;
+pub mod model_snapshot;
 pub mod refused;
 pub mod registry;
 pub mod session;

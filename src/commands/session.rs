@@ -5,20 +5,19 @@
 //! Layering: `interp` drives a `Session`; commands act on it; the session uses `engine` and `io`
 //! only.
 
+pub use super::extra_files::ExtraFile;
+pub use super::force_means::ForceMeans;
+pub use super::model_snapshot::snapshot_of;
 use crate::engine::World;
-use crate::engine::body::Other;
 pub use crate::engine::{ForceReplace, HarmonicForce};
 use crate::geom::Vec3;
 use crate::io::outputs::{OutputOptions, RunOutputs};
 use crate::io::restart::{self, DeckPosition, RestartHeader};
-use crate::io::snapshot::{
-    BlockView, BodyKind, ContactPointView, ContactView, MasterView, PlaneView, Snapshot,
-};
+use crate::io::snapshot::Snapshot;
 use crate::shape::library::Library;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
 /// The default seed of the session RNG (a bloks3d extension: the original reseeds `rand()` with
@@ -142,17 +141,6 @@ impl RunSettings {
     }
 }
 
-/// An appended text file of the run folder (OTPC, OTSC) with its length at the last restart.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct ExtraFile {
-    /// Path inside OUT.
-    pub path: PathBuf,
-    /// For OTSC: the block whose contacts are written.
-    pub block: Option<usize>,
-    /// Events written (OTSC's `stage-k`).
-    pub events: u64,
-}
-
 /// Interpreter state a continuation needs besides the world (kept in restarts).
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct SessionState {
@@ -245,46 +233,6 @@ pub struct Session {
     /// Running sums of each master's contact force for the print-interval means of
     /// `masters.csv` (see [`ForceMeans`]).
     pub force_means: ForceMeans,
-}
-
-/// Print-interval means of the masters' contact forces (`masters.csv` `fx_mean,fy_mean,fz_mean`,
-/// what a load cell reads; the shear curve uses them). The sums restart at each RUNN, after
-/// each print row and after each restart written, so an interrupted run resumed from a restart
-/// writes the same rows as one that was not interrupted, and a restart holds no sums.
-#[derive(Clone, Debug, Default)]
-pub struct ForceMeans {
-    sums: Vec<Vec3>,
-    cycles: u64,
-}
-
-impl ForceMeans {
-    /// Forgets the sums.
-    pub fn reset(&mut self) {
-        self.sums.clear();
-        self.cycles = 0;
-    }
-
-    /// Adds one cycle's contact force of each live master (`World::master_contact_force`, the
-    /// quantity a servo or pressure BC measures).
-    pub fn add(&mut self, w: &World) {
-        let n = w.master_count();
-        if self.sums.len() != n {
-            self.sums.resize(n, Vec3::zeros());
-        }
-        for (i, s) in self.sums.iter_mut().enumerate() {
-            if w.masters()[i].alive
-                && let Some((f, _)) = w.master_contact_force(i)
-            {
-                *s += f;
-            }
-        }
-        self.cycles += 1;
-    }
-
-    /// The means, one per master, or `None` when no cycle was added.
-    pub fn means(&self) -> Option<Vec<Vec3>> {
-        (self.cycles > 0).then(|| self.sums.iter().map(|s| s / self.cycles as f64).collect())
-    }
 }
 
 /// How RUNN reports progress.
@@ -497,61 +445,19 @@ impl Session {
 
     /// Writes the OTPC line block of a plot event.
     pub fn extra_on_plot(&mut self) -> Result<(), RunError> {
-        let Some(f) = &mut self.state.otpc else {
-            return Ok(());
-        };
-        let Some(w) = &self.world else {
-            return Ok(());
-        };
-        let mut text = String::new();
-        for b in w.live_blocks().map(|i| &w.blocks()[i]) {
-            text.push_str(&format!(
-                "{},{},{}\n",
-                b.position.x, b.position.y, b.position.z
-            ));
+        if let (Some(f), Some(w)) = (&mut self.state.otpc, &self.world) {
+            f.on_plot(w, &self.state.settings.out)?;
         }
-        f.events += 1;
-        append(&self.state.settings.out.join(&f.path), &text)?;
         Ok(())
     }
 
-    /// Writes the OTSC record of a print event: `stage-k`, then per contact of the block `A B`,
-    /// `Aflag Bflag`, the point count and per point a point line and a force line.
+    /// Writes the OTSC record of a print event.
     pub fn extra_on_print(&mut self, snap: &Snapshot) -> Result<(), RunError> {
-        let Some(f) = &mut self.state.otsc else {
-            return Ok(());
-        };
-        let Some(blk) = f.block else { return Ok(()) };
-        f.events += 1;
-        let mut text = format!("stage-{}\n", f.events);
-        for c in snap.real_contacts() {
-            let involves = (c.a == blk && c.a_kind != BodyKind::Wall)
-                || (c.b == blk && c.b_kind != BodyKind::Wall);
-            if !involves {
-                continue;
-            }
-            text.push_str(&format!("{} {}\n", c.a, c.b));
-            text.push_str(&format!("{} {}\n", c.a_kind.flag(), c.b_kind.flag()));
-            text.push_str(&format!("{}\n", c.points.len()));
-            for (k, p) in c.points.iter().enumerate() {
-                let fb = c.force_on_b(k);
-                text.push_str(&format!(
-                    "{} {} {}\n{} {} {}\n",
-                    p.point.x, p.point.y, p.point.z, fb.x, fb.y, fb.z
-                ));
-            }
+        if let Some(f) = &mut self.state.otsc {
+            f.on_print(snap, &self.state.settings.out)?;
         }
-        append(&self.state.settings.out.join(&f.path), &text)?;
         Ok(())
     }
-}
-
-fn append(path: &Path, text: &str) -> std::io::Result<()> {
-    let mut f = std::fs::OpenOptions::new()
-        .create(true)
-        .append(true)
-        .open(path)?;
-    f.write_all(text.as_bytes())
 }
 
 /// Borrowing form of [`RestartPayload`] for writing (same serde layout).
@@ -559,128 +465,6 @@ fn append(path: &Path, text: &str) -> std::io::Result<()> {
 struct RestartPayloadRef<'a> {
     world: Option<&'a World>,
     state: &'a SessionState,
-}
-
-/// Fills `s` from the world: blocks, contacts, masters, planes.
-///
-/// Per-point forces are the ones the engine's law applied (`ContactReport::point_forces`):
-/// spring and dashpot, the point's share of the shear, zero where the tension cut acted.
-pub fn snapshot_of(w: &World, origin: &[Vec3], s: &mut Snapshot) {
-    let init = &w.params().init;
-    s.dt = w.dt();
-    s.two_d = w.params().two_d;
-    s.domain_min = Vec3::zeros();
-    s.domain_max = Vec3::new(
-        init.cells[0] as f64 * init.bsize,
-        init.cells[1] as f64 * init.bsize,
-        init.cells[2] as f64 * init.bsize,
-    );
-    s.blocks = w
-        .blocks()
-        .iter()
-        .enumerate()
-        .filter(|(_, b)| b.alive)
-        .map(|(i, b)| {
-            let r = b.orientation.to_rotation_matrix();
-            let axes = [r * Vec3::x(), r * Vec3::y(), r * Vec3::z()];
-            let corners = if b.world_corners.len() == b.shape.corners.len() {
-                b.world_corners.clone()
-            } else {
-                b.shape.corners.iter().map(|c| b.position + r * c).collect()
-            };
-            BlockView {
-                id: i,
-                material: b.material,
-                shape: b.prototype.map_or(0, |p| p as i32),
-                master: b.master,
-                fixed: b.fixed,
-                corners,
-                faces: b.shape.faces.clone(),
-                centroid: b.position,
-                velocity: b.velocity,
-                angular_velocity: b.angular_velocity,
-                displacement: b.position - origin.get(i).copied().unwrap_or(b.position),
-                size: b.size(),
-                mass: b.mass,
-                principal_moments: b.moments,
-                principal_axes: axes,
-                constant_force: b.const_force,
-            }
-        })
-        .collect();
-    let kind = |i: usize| {
-        if w.blocks()[i].master.is_some() {
-            BodyKind::Slave
-        } else {
-            BodyKind::Individual
-        }
-    };
-    s.contacts = w
-        .contacts()
-        .map(|c| {
-            let (b, b_kind) = match c.b {
-                Other::Block(j) => (j as usize, kind(j as usize)),
-                Other::Plane(k) => (k as usize, BodyKind::Wall),
-            };
-            let points = c
-                .points
-                .iter()
-                .zip(&c.point_forces)
-                .map(|(p, f)| ContactPointView {
-                    point: p.position,
-                    overlap: p.overlap,
-                    normal_force: f.normal,
-                    shear_force: f.shear,
-                })
-                .collect();
-            ContactView {
-                a: c.a,
-                b,
-                a_kind: kind(c.a),
-                b_kind,
-                real: true,
-                gap: c.gap,
-                slipped: c.slipped,
-                normal: c.plane.normal,
-                plane_point: c.plane.point,
-                normal_force: c.normal_sum,
-                shear_force: c.shear,
-                points,
-            }
-        })
-        .collect();
-    s.masters = w
-        .masters()
-        .iter()
-        .enumerate()
-        .filter(|(_, m)| m.alive)
-        .filter_map(|(i, m)| {
-            let r = w.master_report(i)?;
-            Some(MasterView {
-                id: i,
-                material: m.material,
-                centroid: r.centroid,
-                velocity: r.velocity,
-                angular_velocity: r.angular_velocity,
-                displacement: r.displacement,
-                pieces: m.slaves.clone(),
-                mean_force: None,
-            })
-        })
-        .collect();
-    s.planes = w
-        .planes()
-        .iter()
-        .enumerate()
-        .filter(|(_, p)| p.alive)
-        .map(|(i, p)| PlaneView {
-            id: i,
-            material: p.material,
-            point: p.point,
-            normal: p.normal,
-            velocity: p.velocity,
-        })
-        .collect();
 }
 
 /// Hash of a deck's text: its identity in restart headers (CRC-32 and length, hex).
