@@ -15,12 +15,15 @@ use common::{BIN, hash_of, root, run_cmd};
 
 const DECK: &str = "decks/drop-quick.deck";
 
-/// The restarts in `out` that `bloks3d run` wrote, with their headers.
+/// The restarts in `out` that `bloks3d run` wrote, with their headers (not a temporary
+/// `.NAME.tmp-PID` that a kill left whole but unrenamed: the next run removes it).
 fn restarts(out: &Path) -> Vec<(PathBuf, restart::RestartHeader)> {
     let mut v = Vec::new();
     for e in std::fs::read_dir(out).unwrap() {
-        let p = e.unwrap().path();
+        let e = e.unwrap();
+        let p = e.path();
         if p.is_file()
+            && !e.file_name().to_string_lossy().starts_with('.')
             && let Ok(h) = restart::read_header_verified(&p)
         {
             v.push((p, h));
