@@ -7,9 +7,7 @@
 //! `cargo +nightly fuzz run deck fuzz/corpus/deck decks fuzz/seeds -- -max_total_time=600`
 //! (docs/deck-format.md); an input it finds goes into `fuzz/regressions/` and is checked here.
 
-use bloks3d::commands::Dialect;
-use bloks3d::commands::registry::{self, ParseOptions};
-use bloks3d::deck::{SourceFile, render_all};
+use bloks3d::commands::registry;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::path::{Path, PathBuf};
@@ -20,39 +18,9 @@ use common::root;
 /// Mutants per CI run (a fixed budget: the same inputs on every machine).
 const MUTANTS: usize = 4000;
 
-/// The fuzz target's property; `Err` names what broke.
-fn property(data: &[u8]) -> Result<(), String> {
-    let text = String::from_utf8_lossy(data).into_owned();
-    let src = SourceFile::new("fuzz.deck", text);
-    for dialect in [Dialect::Auto, Dialect::V2005, Dialect::V2017] {
-        let opts = ParseOptions { dialect };
-        let checked = registry::check(&src, &opts);
-        let _ = render_all(&checked.diags, &src, false);
-        let (listing, diags) = registry::parse(&src, &opts);
-        if diags.iter().any(|d| d.is_error()) {
-            continue;
-        }
-        let again = SourceFile::new("fuzz.deck", registry::fmt_listing(&listing));
-        let (back, d2) = registry::parse(&again, &opts);
-        if d2.iter().any(|d| d.is_error()) {
-            return Err(format!(
-                "{dialect}: fmt output does not parse:\n{}",
-                again.text
-            ));
-        }
-        if back != listing {
-            return Err(format!(
-                "{dialect}: parse(fmt(x)) != parse(x)\n{}",
-                again.text
-            ));
-        }
-    }
-    Ok(())
-}
-
 /// The property with panics caught.
 fn check(data: &[u8]) -> Result<(), String> {
-    match std::panic::catch_unwind(|| property(data)) {
+    match std::panic::catch_unwind(|| registry::front_end_property(data)) {
         Ok(r) => r,
         Err(p) => Err(format!(
             "panic: {}",

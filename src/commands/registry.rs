@@ -802,3 +802,36 @@ pub fn fmt_listing(listing: &Listing) -> String {
     }
     w.finish()
 }
+
+/// The deck front end's fuzz property (the libFuzzer target in `fuzz/` and
+/// `tests/fuzz_decks.rs` both check it): parse, validate, render and fmt never panic, in every
+/// dialect; and where `data` parses without error, `parse(fmt(x)) == parse(x)`. `Err` names what
+/// broke.
+pub fn front_end_property(data: &[u8]) -> Result<(), String> {
+    let text = String::from_utf8_lossy(data).into_owned();
+    let src = SourceFile::new("fuzz.deck", text);
+    for dialect in [Dialect::Auto, Dialect::V2005, Dialect::V2017] {
+        let opts = ParseOptions { dialect };
+        let checked = check(&src, &opts);
+        let _ = crate::deck::render_all(&checked.diags, &src, false);
+        let (listing, diags) = parse(&src, &opts);
+        if diags.iter().any(|d| d.is_error()) {
+            continue;
+        }
+        let again = SourceFile::new("fuzz.deck", fmt_listing(&listing));
+        let (back, d2) = parse(&again, &opts);
+        if d2.iter().any(|d| d.is_error()) {
+            return Err(format!(
+                "{dialect}: fmt output does not parse:\n{}",
+                again.text
+            ));
+        }
+        if back != listing {
+            return Err(format!(
+                "{dialect}: parse(fmt(x)) != parse(x)\n{}",
+                again.text
+            ));
+        }
+    }
+    Ok(())
+}
