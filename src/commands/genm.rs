@@ -269,7 +269,7 @@ impl Command for Genm {
     /// master) become its slaves. Any other keyword does nothing, but `<base>_0` is still
     /// written, as in the original.
     fn apply(&self, s: &mut Session) -> Result<(), RunError> {
-        use crate::engine::master::{MasterSpec, slave_spec};
+        use crate::engine::master_bc::{MasterSpec, slave_spec};
         use crate::geom::Vec3;
         let cap = s.state.capacity.1;
         let dt = s.world("GENM")?.dt();

@@ -11,10 +11,6 @@ use crate::geom::{Mat3, Vec3};
 use nalgebra::UnitQuaternion;
 use serde::{Deserialize, Serialize};
 
-// GENM's records and the BC-driven API live in master_bc.rs; re-exported here for callers that
-// name them through this module.
-pub use super::master_bc::{MasterSpec, slave_spec};
-
 /// How a master moves this cycle.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct MasterControl {
