@@ -11,6 +11,7 @@ pub mod cli;
 pub mod commands;
 pub mod contact;
 pub mod deck;
+pub mod discrepancy;
 pub mod engine;
 pub mod geom;
 pub mod gradation;

@@ -5,6 +5,7 @@ use clap::{Parser, Subcommand};
 pub mod bench;
 pub mod campaign;
 pub mod check;
+pub mod discrepancy;
 pub mod fmt;
 pub mod golden;
 pub mod gradation;
@@ -56,6 +57,8 @@ enum Cmd {
     Plot(plot::Args),
     /// Replicates and parameter sweeps of a deck template (local pool or Slurm array).
     Campaign(campaign::Args),
+    /// Measured data against the simulation: the discrepancy, its cause, the gain.
+    Discrepancy(discrepancy::Args),
 }
 
 /// Parses the command line, runs the subcommand and returns the process exit status.
@@ -75,6 +78,7 @@ pub fn main() -> i32 {
         Cmd::Stats(a) => stats::run(a),
         Cmd::Plot(a) => plot::run(a),
         Cmd::Campaign(a) => campaign::run(a),
+        Cmd::Discrepancy(a) => discrepancy::run(a),
     };
     match result {
         Ok(code) => code,

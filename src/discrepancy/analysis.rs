@@ -1,0 +1,566 @@
+//! The method (docs/discrepancy.md): baseline residuals and their tests, each candidate fitted
+//! by a bounded search over real runs with a surrogate between them, cross-validated on
+//! held-out conditions, the cause named only when its gain is significant, and the gain
+//! measured on the held-out conditions by real runs at the parameters fitted without them.
+
+use super::candidates::{Candidate, DeckFacts, Param};
+use super::fit::{self, Surrogate, Target, Test};
+use super::runs::{Model, Prediction, Request};
+use super::study::Study;
+use serde::Serialize;
+
+/// Significance level of every decision.
+pub const ALPHA: f64 = 0.05;
+
+/// A fitted parameter with its 95% interval.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ParamValue {
+    /// Its name.
+    pub name: String,
+    /// The fitted value.
+    pub value: f64,
+    /// Lower end of the 95% interval (profile of the fit's objective).
+    pub low: f64,
+    /// Upper end.
+    pub high: f64,
+}
+
+/// One candidate's result.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Ranked {
+    /// The candidate's name.
+    pub candidate: String,
+    /// False when this build's engine lacks the mechanism (then nothing else is filled).
+    pub available: bool,
+    /// The parameters fitted on every condition.
+    pub parameters: Vec<ParamValue>,
+    /// RMS error on the held-out conditions, each predicted by a real run at the parameters
+    /// fitted without it.
+    pub heldout_rmse: f64,
+    /// The held-out RMSE times √(G/(G−k)) (G conditions, k fitted parameters): the ranking.
+    pub score: f64,
+    /// The fit's improvement over the baseline on all conditions.
+    pub improvement: Option<Test>,
+    /// Weighted sum of squares of the real runs at the fitted parameters.
+    pub sse: f64,
+    /// Largest |real − surrogate| at the fitted parameters (before that run joined the
+    /// surrogate), in response units.
+    pub surrogate_error: f64,
+    /// The predictions at the fitted parameters, by condition.
+    #[serde(skip)]
+    pub fitted: Vec<Prediction>,
+    /// The held-out predictions, by condition (None: not held out).
+    #[serde(skip)]
+    pub heldout: Vec<Option<f64>>,
+}
+
+/// One condition in the verdict.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ConditionRow {
+    /// `var = value, ...`.
+    pub condition: String,
+    /// Measured mean.
+    pub measured: f64,
+    /// Standard deviation of the measured mean (None: not known).
+    pub measured_sd: Option<f64>,
+    /// Baseline mean prediction.
+    pub baseline: f64,
+    /// Its replicates' standard deviation of the mean.
+    pub baseline_sd: f64,
+    /// measured − baseline.
+    pub residual: f64,
+    /// The named cause's prediction at its parameters fitted on every condition.
+    pub extended: Option<f64>,
+    /// Whether the condition is held out (a given split) — with leave-one-out, all are in turn.
+    pub held_out: bool,
+}
+
+/// What the analysis found (written as `verdict.json`).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Verdict {
+    /// The response compared.
+    pub response: String,
+    /// Whether the baseline disagrees with the measurements (at 5%).
+    pub discrepancy: bool,
+    /// The p-value of that decision.
+    pub p_value: f64,
+    /// `none`, or the candidate named as the cause.
+    pub cause: String,
+    /// The cause's first parameter.
+    pub parameter: Option<ParamValue>,
+    /// Every parameter of the cause.
+    pub parameters: Vec<ParamValue>,
+    /// RMS error of the baseline on the held-out conditions.
+    pub baseline_heldout_rmse: f64,
+    /// RMS error of the extended model on the held-out conditions (the baseline's when the
+    /// cause is `none`).
+    pub extended_heldout_rmse: f64,
+    /// 1 − extended / baseline.
+    pub gain: f64,
+    /// Every candidate, best first (unavailable ones last).
+    pub ranking: Vec<Ranked>,
+    /// The residual tests (bias and trends against each numeric condition variable).
+    pub tests: Vec<Test>,
+    /// How the held-out conditions were chosen.
+    pub validation: String,
+    /// The conditions.
+    pub conditions: Vec<ConditionRow>,
+    /// Runs started by this analysis (not counting runs read back from the folder).
+    pub runs_started: usize,
+}
+
+/// The measured means and the variances of those means: from the `sd` column when every row
+/// of a condition has one (var = mean sd² / rows), else from the scatter of repeated rows
+/// pooled over conditions, else unknown.
+pub fn targets(study: &Study) -> Vec<Target> {
+    let mut ss = 0.0;
+    let mut df = 0usize;
+    for c in &study.conditions {
+        if c.measured.len() >= 2 {
+            let m = c.measured.iter().sum::<f64>() / c.measured.len() as f64;
+            ss += c.measured.iter().map(|v| (v - m).powi(2)).sum::<f64>();
+            df += c.measured.len() - 1;
+        }
+    }
+    let pooled = (df > 0).then(|| ss / df as f64);
+    study
+        .conditions
+        .iter()
+        .map(|c| {
+            let n = c.measured.len() as f64;
+            let measured = c.measured.iter().sum::<f64>() / n;
+            let measured_var = if c.sd.len() == c.measured.len() {
+                Some(c.sd.iter().map(|s| s * s).sum::<f64>() / n / n)
+            } else {
+                pooled.map(|p| p / n)
+            };
+            Target {
+                measured,
+                measured_var,
+            }
+        })
+        .collect()
+}
+
+/// The search plan of a candidate: grid sizes per axis and refinement rounds.
+const GRID_1D: usize = 7;
+const GRID_2D: [usize; 2] = [6, 4];
+const REFINE: usize = 3;
+
+struct Fitter<'a> {
+    model: &'a mut dyn Model,
+    targets: &'a [Target],
+    base: &'a [Prediction],
+    g: usize,
+}
+
+/// The fit's objective on the surrogates: the weighted sum of squares over `rows`.
+fn objective<'s>(
+    targets: &'s [Target],
+    sur: &'s [Surrogate],
+    pv: &'s [f64],
+    rows: &'s [usize],
+) -> impl Fn(&[f64]) -> f64 + 's {
+    move |u: &[f64]| {
+        let preds: Vec<f64> = (0..sur.len())
+            .map(|i| {
+                if rows.contains(&i) {
+                    sur[i].eval(u)
+                } else {
+                    0.0
+                }
+            })
+            .collect();
+        fit::weighted_sse(targets, &preds, pv, rows)
+    }
+}
+
+/// Real runs of one candidate: (unit coordinates, prediction per condition).
+type Runs = Vec<(Vec<f64>, Vec<Prediction>)>;
+
+impl Fitter<'_> {
+    fn values(params: &[Param], u: &[f64]) -> Vec<f64> {
+        params.iter().zip(u).map(|(p, u)| p.axis.at(*u)).collect()
+    }
+
+    fn run_at(
+        &mut self,
+        c: Candidate,
+        params: &[Param],
+        u: &[f64],
+        rows: &[usize],
+    ) -> anyhow::Result<Vec<Prediction>> {
+        let v = Self::values(params, u);
+        let reqs: Vec<Request> = rows
+            .iter()
+            .map(|&i| Request {
+                condition: i,
+                candidate: Some((c, v.clone())),
+            })
+            .collect();
+        self.model.predict(&reqs)
+    }
+
+    fn surrogates(runs: &Runs, g: usize) -> Option<Vec<Surrogate>> {
+        (0..g)
+            .map(|i| {
+                let pts: Vec<(Vec<f64>, f64)> = runs
+                    .iter()
+                    .filter(|(_, p)| p.len() == g)
+                    .map(|(u, p)| (u.clone(), p[i].mean))
+                    .collect();
+                Surrogate::new(&pts)
+            })
+            .collect()
+    }
+
+    /// The prediction variance used in weights: the mean replicate variance of the runs.
+    fn pred_var(runs: &Runs, g: usize) -> Vec<f64> {
+        (0..g)
+            .map(|i| {
+                let v: Vec<f64> = runs
+                    .iter()
+                    .filter(|(_, p)| p.len() == g)
+                    .map(|(_, p)| p[i].var_of_mean)
+                    .collect();
+                if v.is_empty() {
+                    0.0
+                } else {
+                    v.iter().sum::<f64>() / v.len() as f64
+                }
+            })
+            .collect()
+    }
+
+    /// Fits candidate `c` on every condition, then cross-validates it on `folds`.
+    fn candidate(
+        &mut self,
+        c: Candidate,
+        params: Vec<Param>,
+        folds: &[Vec<usize>],
+        known: bool,
+    ) -> anyhow::Result<Ranked> {
+        let g = self.g;
+        let all: Vec<usize> = (0..g).collect();
+        let dim = params.len();
+        let mut runs: Runs = Vec::new();
+        let grid: Vec<Vec<f64>> = if dim == 1 {
+            (0..GRID_1D)
+                .map(|i| vec![i as f64 / (GRID_1D - 1) as f64])
+                .collect()
+        } else {
+            let mut v = Vec::new();
+            for i in 0..GRID_2D[0] {
+                for j in 0..GRID_2D[1] {
+                    v.push(vec![
+                        i as f64 / (GRID_2D[0] - 1) as f64,
+                        j as f64 / (GRID_2D[1] - 1) as f64,
+                    ]);
+                }
+            }
+            v
+        };
+        // The whole grid in one batch, so the pool keeps every core busy.
+        let v_grid: Vec<Vec<f64>> = grid.iter().map(|u| Self::values(&params, u)).collect();
+        let reqs: Vec<Request> = v_grid
+            .iter()
+            .flat_map(|v| {
+                (0..g).map(move |i| Request {
+                    condition: i,
+                    candidate: Some((c, v.clone())),
+                })
+            })
+            .collect();
+        let preds = self.model.predict(&reqs)?;
+        for (k, u) in grid.iter().enumerate() {
+            runs.push((u.clone(), preds[k * g..(k + 1) * g].to_vec()));
+        }
+        // Refinement: a real run at the surrogate's optimum joins the surrogate, until the
+        // optimum stops moving.
+        let mut surrogate_error: f64 = 0.0;
+        let mut best_u = vec![0.5; dim];
+        for round in 0..=REFINE {
+            let sur = Self::surrogates(&runs, g).ok_or_else(|| {
+                anyhow::anyhow!("{}: too few distinct runs for a surrogate", c.name())
+            })?;
+            let pv = Self::pred_var(&runs, g);
+            let (u, _) = fit::minimise(dim, &objective(self.targets, &sur, &pv, &all));
+            let have = runs.iter().find(|(x, _)| x == &u).map(|r| r.1.clone());
+            let p = match have {
+                Some(p) => p,
+                None => self.run_at(c, &params, &u, &all)?,
+            };
+            surrogate_error = (0..g)
+                .map(|i| (p[i].mean - sur[i].eval(&u)).abs())
+                .fold(0.0, f64::max);
+            let moved = u
+                .iter()
+                .zip(&best_u)
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max);
+            best_u = u.clone();
+            if !runs.iter().any(|(x, _)| x == &u) {
+                runs.push((u, p));
+            }
+            if round > 0 && moved < 1e-3 {
+                break;
+            }
+        }
+        let fitted = runs
+            .iter()
+            .find(|(x, _)| x == &best_u)
+            .map(|r| r.1.clone())
+            .unwrap_or_default();
+        let pv_fit: Vec<f64> = fitted.iter().map(|p| p.var_of_mean).collect();
+        let means: Vec<f64> = fitted.iter().map(|p| p.mean).collect();
+        let sse = fit::weighted_sse(self.targets, &means, &pv_fit, &all);
+        let base_means: Vec<f64> = self.base.iter().map(|p| p.mean).collect();
+        let base_pv: Vec<f64> = self.base.iter().map(|p| p.var_of_mean).collect();
+        let sse0 = fit::weighted_sse(self.targets, &base_means, &base_pv, &all);
+        let improvement = fit::improvement_test(sse0, sse, g, dim, known);
+        // The 95% interval of each parameter: the profile of the surrogate objective.
+        let sur = Self::surrogates(&runs, g).ok_or_else(|| {
+            anyhow::anyhow!("{}: too few distinct runs for a surrogate", c.name())
+        })?;
+        let pv = Self::pred_var(&runs, g);
+        let obj = objective(self.targets, &sur, &pv, &all);
+        let smin = obj(&best_u).min(sse);
+        let thresh = if known {
+            smin + fit::chi2_quantile(0.95, 1.0)
+        } else {
+            let df = g as f64 - dim as f64;
+            smin * (1.0 + fit::f_quantile(0.95, 1.0, df.max(1.0)) / df.max(1.0))
+        };
+        let mut parameters = Vec::new();
+        for (k, p) in params.iter().enumerate() {
+            let profile = |t: f64| -> f64 {
+                if dim == 1 {
+                    obj(&[t])
+                } else {
+                    let other = 1 - k;
+                    (0..=40)
+                        .map(|j| {
+                            let mut u = vec![0.0; 2];
+                            u[k] = t;
+                            u[other] = j as f64 / 40.0;
+                            obj(&u)
+                        })
+                        .fold(f64::INFINITY, f64::min)
+                }
+            };
+            let n = 400;
+            let at = best_u[k];
+            let (mut lo, mut hi) = (at, at);
+            let step = 1.0 / n as f64;
+            let mut t = at;
+            while t > 0.0 {
+                t = (t - step).max(0.0);
+                if profile(t) > thresh {
+                    break;
+                }
+                lo = t;
+            }
+            let mut t = at;
+            while t < 1.0 {
+                t = (t + step).min(1.0);
+                if profile(t) > thresh {
+                    break;
+                }
+                hi = t;
+            }
+            parameters.push(ParamValue {
+                name: p.name.to_string(),
+                value: p.axis.at(at),
+                low: p.axis.at(lo),
+                high: p.axis.at(hi),
+            });
+        }
+        // Cross-validation: fit without the fold on the surrogate, predict the fold by real
+        // runs there.
+        let mut heldout: Vec<Option<f64>> = vec![None; g];
+        for fold in folds {
+            let train: Vec<usize> = all.iter().copied().filter(|i| !fold.contains(i)).collect();
+            let (u, _) = fit::minimise(dim, &objective(self.targets, &sur, &pv, &train));
+            let p = self.run_at(c, &params, &u, fold)?;
+            for (i, pr) in fold.iter().zip(p) {
+                heldout[*i] = Some(pr.mean);
+            }
+        }
+        let rows: Vec<usize> = (0..g).filter(|&i| heldout[i].is_some()).collect();
+        let hp: Vec<f64> = heldout.iter().map(|h| h.unwrap_or(f64::NAN)).collect();
+        let heldout_rmse = fit::rmse(self.targets, &hp, &rows);
+        let score = if g > dim {
+            heldout_rmse * (g as f64 / (g - dim) as f64).sqrt()
+        } else {
+            f64::INFINITY
+        };
+        Ok(Ranked {
+            candidate: c.name().into(),
+            available: true,
+            parameters,
+            heldout_rmse,
+            score,
+            improvement: Some(improvement),
+            sse,
+            surrogate_error,
+            fitted,
+            heldout,
+        })
+    }
+}
+
+/// Runs the analysis of `study` with predictions from `model`. `facts` are the deck's (for the
+/// candidates' default bounds).
+pub fn analyse(study: &Study, facts: &DeckFacts, model: &mut dyn Model) -> anyhow::Result<Verdict> {
+    let g = study.conditions.len();
+    let targets = targets(study);
+    let known = targets.iter().all(|t| t.measured_var.is_some());
+    // 1. Baseline.
+    let reqs: Vec<Request> = (0..g)
+        .map(|i| Request {
+            condition: i,
+            candidate: None,
+        })
+        .collect();
+    let base = model.predict(&reqs)?;
+    let resid: Vec<f64> = (0..g).map(|i| targets[i].measured - base[i].mean).collect();
+    let var: Vec<f64> = (0..g)
+        .map(|i| targets[i].measured_var.unwrap_or(0.0) + base[i].var_of_mean)
+        .collect();
+    let known = known && var.iter().all(|v| *v > 0.0);
+    // 2. Is anything wrong?
+    let mut tests = vec![fit::residual_test(&resid, known.then_some(var.as_slice()))];
+    let w: Vec<f64> = if known {
+        var.iter().map(|v| 1.0 / v).collect()
+    } else {
+        vec![1.0; g]
+    };
+    for v in &study.variables {
+        let x: Option<Vec<f64>> = study.conditions.iter().map(|c| c.number(v)).collect();
+        if let Some(x) = x {
+            tests.extend(fit::trend_tests(v, &x, &resid, &w));
+        }
+    }
+    // With known variances the χ² test sees bias and trend alike; otherwise the bias test and
+    // the trend tests are one family (Bonferroni).
+    let p_value = if known {
+        tests[0].p_value
+    } else {
+        let m = tests.len() as f64;
+        tests
+            .iter()
+            .map(|t| t.p_value)
+            .filter(|p| p.is_finite())
+            .fold(1.0, f64::min)
+            * m
+    }
+    .min(1.0);
+    let discrepancy = p_value < ALPHA;
+    // 3–4. Candidates, cross-validated.
+    let (folds, validation): (Vec<Vec<usize>>, String) = if study.held_out.is_empty() {
+        (
+            (0..g).map(|i| vec![i]).collect(),
+            format!("leave one condition out ({g} folds)"),
+        )
+    } else {
+        (
+            vec![study.held_out.clone()],
+            format!(
+                "held out: {}",
+                study
+                    .held_out
+                    .iter()
+                    .map(|&i| study.conditions[i].label())
+                    .collect::<Vec<_>>()
+                    .join("; ")
+            ),
+        )
+    };
+    let held_rows: Vec<usize> = folds.iter().flatten().copied().collect();
+    let base_means: Vec<f64> = base.iter().map(|p| p.mean).collect();
+    let baseline_heldout_rmse = fit::rmse(&targets, &base_means, &held_rows);
+    let mut ranking = Vec::new();
+    for &c in &study.candidates {
+        if !c.available() {
+            ranking.push(Ranked {
+                candidate: c.name().into(),
+                available: false,
+                parameters: Vec::new(),
+                heldout_rmse: f64::NAN,
+                score: f64::INFINITY,
+                improvement: None,
+                sse: f64::NAN,
+                surrogate_error: f64::NAN,
+                fitted: Vec::new(),
+                heldout: Vec::new(),
+            });
+            continue;
+        }
+        let mut params = c.params(facts);
+        if let Some((_, lo, hi)) = study.bounds.iter().find(|b| b.0 == c) {
+            params[0].axis.lo = *lo;
+            params[0].axis.hi = *hi;
+        }
+        let mut f = Fitter {
+            model: &mut *model,
+            targets: &targets,
+            base: &base,
+            g,
+        };
+        ranking.push(f.candidate(c, params, &folds, known)?);
+    }
+    ranking.sort_by(|a, b| {
+        b.available
+            .cmp(&a.available)
+            .then(a.score.total_cmp(&b.score))
+    });
+    // 4. Name the cause: the best score, better than the baseline on held-out conditions, and a
+    // significant improvement of the fit.
+    let best = ranking.first().filter(|r| {
+        discrepancy
+            && r.available
+            && r.heldout_rmse < baseline_heldout_rmse
+            && r.improvement.as_ref().is_some_and(|t| t.p_value < ALPHA)
+    });
+    let (cause, parameters, extended_heldout_rmse, extended) = match best {
+        Some(r) => {
+            let hp: Vec<f64> = r.heldout.iter().map(|h| h.unwrap_or(f64::NAN)).collect();
+            (
+                r.candidate.clone(),
+                r.parameters.clone(),
+                fit::rmse(&targets, &hp, &held_rows),
+                Some(r.fitted.iter().map(|p| p.mean).collect::<Vec<f64>>()),
+            )
+        }
+        None => ("none".to_string(), Vec::new(), baseline_heldout_rmse, None),
+    };
+    let gain = 1.0 - extended_heldout_rmse / baseline_heldout_rmse;
+    let conditions = (0..g)
+        .map(|i| ConditionRow {
+            condition: study.conditions[i].label(),
+            measured: targets[i].measured,
+            measured_sd: targets[i].measured_var.map(f64::sqrt),
+            baseline: base[i].mean,
+            baseline_sd: base[i].var_of_mean.sqrt(),
+            residual: resid[i],
+            extended: extended.as_ref().map(|e| e[i]),
+            held_out: study.held_out.contains(&i),
+        })
+        .collect();
+    Ok(Verdict {
+        response: study.response.clone(),
+        discrepancy,
+        p_value,
+        cause,
+        parameter: parameters.first().cloned(),
+        parameters,
+        baseline_heldout_rmse,
+        extended_heldout_rmse,
+        gain: if gain.is_finite() { gain } else { 0.0 },
+        ranking,
+        tests,
+        validation,
+        conditions,
+        runs_started: model.runs_started(),
+    })
+}
