@@ -170,16 +170,14 @@ impl Candidate {
         let mut edits: Vec<(Span, String)> = Vec::new();
         match self {
             Candidate::Friction => {
-                let s = values[0] / facts.tan_phi_ref;
                 for (_, _, t) in &parsed.tables {
-                    edits.push((t.1, fmt_real(t.0 * s)));
+                    edits.push((t.1, fmt_real(scaled(t.0, values[0], facts.tan_phi_ref))));
                 }
             }
             Candidate::Stiffness => {
-                let s = values[0] / facts.kn_ref;
                 for (kn, ks, _) in &parsed.tables {
-                    edits.push((kn.1, fmt_real(kn.0 * s)));
-                    edits.push((ks.1, fmt_real(ks.0 * s)));
+                    edits.push((kn.1, fmt_real(scaled(kn.0, values[0], facts.kn_ref))));
+                    edits.push((ks.1, fmt_real(scaled(ks.0, values[0], facts.kn_ref))));
                 }
             }
             _ => {
@@ -225,6 +223,16 @@ impl Candidate {
             }
         }
         Ok(edits)
+    }
+}
+
+/// `old` scaled as the reference value goes from `reference` to `value` (the reference itself
+/// becomes `value` exactly).
+fn scaled(old: f64, value: f64, reference: f64) -> f64 {
+    if old == reference {
+        value
+    } else {
+        old * value / reference
     }
 }
 
@@ -357,9 +365,9 @@ mod tests {
     fn friction_scales_every_tan_phi_and_nothing_else() {
         let f = deck_facts("d", DECK).unwrap();
         assert_eq!((f.nmat, f.tan_phi_ref, f.kn_ref), (2, 0.6, 4e7));
-        let t = Candidate::Friction.edit("d", DECK, &f, &[0.9]).unwrap();
+        let t = Candidate::Friction.edit("d", DECK, &f, &[1.2]).unwrap();
         assert!(
-            t.contains("2e7 1e7 0.9\n2e7 1e7 0.45\n4e7 2e7 0.9\n"),
+            t.contains("2e7 1e7 1.2\n2e7 1e7 0.6\n4e7 2e7 1.2\n"),
             "{t}"
         );
         assert!(t.starts_with("// two materials\n3\n"));

@@ -14,6 +14,9 @@ pub mod report;
 pub mod runs;
 pub mod study;
 
+#[cfg(test)]
+mod tests;
+
 pub use analysis::{Verdict, analyse};
 pub use candidates::Candidate;
 pub use study::Study;
