@@ -1,0 +1,175 @@
+//! `bloks3d discrepancy` with real runs (issue 17): an effect hidden in synthetic "measured"
+//! data is found. The data are made here by running a *hidden deck* — the study's deck as this
+//! file edits it by hand (a different friction, a mechanism command), never through the
+//! analysis's own code — over the conditions with `bloks3d campaign`, plus Gaussian noise of a
+//! stated size. The analysis sees only the baseline deck and the measured CSV. For each case it
+//! must name the effect, recover the hidden parameter within 10% and cut the held-out error by
+//! at least half; data from the baseline plus noise must come back `none`.
+//!
+//! The cases share one output folder, so a run that two analyses need (the baseline and the
+//! candidates' grids) is made once.
+
+use rand::SeedableRng;
+use rand_distr_free::normal;
+use std::path::{Path, PathBuf};
+
+mod common;
+use common::{BIN, root};
+
+/// Box–Muller normal draws from the seeded ChaCha RNG (rand has no normal distribution).
+mod rand_distr_free {
+    use rand::Rng;
+    /// One N(0, 1) draw.
+    pub fn normal(rng: &mut impl Rng) -> f64 {
+        let u1: f64 = rng.random::<f64>().max(1e-300);
+        let u2: f64 = rng.random();
+        (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
+    }
+}
+
+fn template() -> PathBuf {
+    root().join("tests/data/discrepancy/mini-slide.deck.in")
+}
+
+fn run(args: &[&str]) -> (i32, String, String) {
+    let o = std::process::Command::new(BIN).args(args).output().unwrap();
+    (
+        o.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&o.stdout).into_owned(),
+        String::from_utf8_lossy(&o.stderr).into_owned(),
+    )
+}
+
+/// The response at each load of the hidden deck `deck_text` (a template over `${load}`), by a
+/// campaign in `dir`.
+fn hidden_values(dir: &Path, deck_text: &str, loads: &[f64], response: &str) -> Vec<f64> {
+    std::fs::create_dir_all(dir).unwrap();
+    std::fs::write(dir.join("hidden.deck.in"), deck_text).unwrap();
+    let list: Vec<String> = loads.iter().map(|l| format!("{l:?}")).collect();
+    std::fs::write(
+        dir.join("hidden.toml"),
+        format!(
+            "deck = \"hidden.deck.in\"\n[grid]\nload = [{}]\n[responses]\nvalue = \"{}\"\n",
+            list.join(", "),
+            response.replace('"', "\\\"")
+        ),
+    )
+    .unwrap();
+    let (code, so, se) = run(&[
+        "campaign",
+        dir.join("hidden.toml").to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert_eq!(code, 0, "{so}\n{se}");
+    let csv = std::fs::read_to_string(dir.join("hidden/campaign.csv")).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let (li, vi) = (
+        header.iter().position(|h| *h == "load").unwrap(),
+        header.iter().position(|h| *h == "value").unwrap(),
+    );
+    let mut out = vec![f64::NAN; loads.len()];
+    for l in lines {
+        let f: Vec<&str> = l.split(',').collect();
+        let load: f64 = f[li].parse().unwrap();
+        let k = loads.iter().position(|x| *x == load).unwrap();
+        out[k] = f[vi].parse().unwrap();
+    }
+    out
+}
+
+/// Writes `measured.csv` (values plus N(0, sd²) noise, seeded) and a study over the baseline
+/// template; runs the analysis into `out`; returns verdict.json.
+fn analyse(dir: &Path, out: &Path, loads: &[f64], values: &[f64], sd: f64, response: &str, seed: u64) -> serde_json::Value {
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let mut csv = String::from("load,value,sd\n");
+    for (l, v) in loads.iter().zip(values) {
+        csv += &format!("{l},{},{sd}\n", v + sd * normal(&mut rng));
+    }
+    std::fs::write(dir.join("measured.csv"), csv).unwrap();
+    std::fs::copy(template(), dir.join("mini-slide.deck.in")).unwrap();
+    std::fs::write(
+        dir.join("study.toml"),
+        format!(
+            "deck = \"mini-slide.deck.in\"\nresponse = \"{}\"\nmeasured = \"measured.csv\"\n",
+            response.replace('"', "\\\"")
+        ),
+    )
+    .unwrap();
+    let (code, so, se) = run(&[
+        "discrepancy",
+        dir.join("study.toml").to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{so}\n{se}");
+    eprintln!("{so}");
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("verdict.json")).unwrap()).unwrap();
+    assert!(out.join("report.md").is_file() && out.join("plots/predictions.png").is_file());
+    v
+}
+
+const LOADS: [f64; 5] = [100.0, 200.0, 300.0, 500.0, 800.0];
+const LATERAL: &str = "lateral_resistance(master=0, axis=x)";
+
+/// A mis-set friction: the floor's tan φ is 0.45, not the deck's 0.6. The lateral reaction of
+/// a sliding block is tan φ · N (Coulomb), so the data sit 25% below the baseline.
+#[test]
+fn hidden_friction_is_named_recovered_and_the_null_case_is_clean() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("out");
+    let base = std::fs::read_to_string(template()).unwrap();
+    assert!(base.contains("2.0e7 1.0e7 0.6\n"));
+    let hidden = base.replace("2.0e7 1.0e7 0.6\n", "2.0e7 1.0e7 0.45\n");
+    let values = hidden_values(&tmp.path().join("h1"), &hidden, &LOADS, LATERAL);
+    let sd = 2.0;
+    let v = analyse(tmp.path(), &out, &LOADS, &values, sd, LATERAL, 1);
+    assert_eq!(v["discrepancy"], true, "{v:#}");
+    assert_eq!(v["cause"], "friction", "{v:#}");
+    let p = v["parameter"]["value"].as_f64().unwrap();
+    assert!((p / 0.45 - 1.0).abs() < 0.10, "tan_phi {p}");
+    assert!(v["gain"].as_f64().unwrap() >= 0.5, "{v:#}");
+    assert!(std::fs::read_to_string(out.join("extended.deck")).unwrap().contains("0.4"));
+
+    // Null: the baseline deck itself plus noise.
+    let values = hidden_values(&tmp.path().join("h0"), &base, &LOADS, LATERAL);
+    let v = analyse(tmp.path(), &out, &LOADS, &values, sd, LATERAL, 2);
+    assert_eq!(v["cause"], "none", "{v:#}");
+    assert_eq!(v["discrepancy"], false, "{v:#}");
+}
+
+/// Bad study files are refused with the file, the line and what was expected.
+#[test]
+fn bad_study_files_get_clear_errors() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    std::fs::copy(template(), d.join("t.deck.in")).unwrap();
+    std::fs::write(d.join("m.csv"), "load,value\n100,70\n200,130\n400,250\n").unwrap();
+    let study = |body: &str| {
+        std::fs::write(d.join("s.toml"), body).unwrap();
+        let (code, so, se) = run(&["discrepancy", d.join("s.toml").to_str().unwrap()]);
+        assert_eq!(code, 1, "{so}\n{se}");
+        se
+    };
+    let ok = "deck = \"t.deck.in\"\nresponse = \"lateral_resistance(master=0)\"\nmeasured = \"m.csv\"\n";
+    let e = study(&format!("{ok}candidates = [\"friction\", \"magic\"]\n"));
+    assert!(e.contains("s.toml:4") && e.contains("magic") && e.contains("friction, stiffness"), "{e}");
+    let e = study(&format!("{ok}replicates = 0\n"));
+    assert!(e.contains("s.toml:4") && e.contains("replicates"), "{e}");
+    let e = study(&format!("{ok}held_out = [\"load = 999\"]\n"));
+    assert!(e.contains("matches no measured condition"), "{e}");
+    let e = study(&format!("{ok}colour = 3\n"));
+    assert!(e.contains("s.toml:4") && e.contains("colour"), "{e}");
+    let e = study(&ok.replace("lateral_resistance(master=0)", "peak_magic"));
+    assert!(e.contains("s.toml:2") && e.contains("peak_magic"), "{e}");
+    std::fs::write(d.join("m.csv"), "load,value\n100,70\n200,x\n").unwrap();
+    let e = study(ok);
+    assert!(e.contains("m.csv:3") && e.contains("`value`") && e.contains("found `x`"), "{e}");
+    std::fs::write(d.join("m.csv"), "force,value\n100,70\n200,80\n300,90\n").unwrap();
+    let e = study(ok);
+    assert!(e.contains("force") && e.contains("not a placeholder"), "{e}");
+    std::fs::write(d.join("m.csv"), "load,val\n100,70\n").unwrap();
+    let e = study(ok);
+    assert!(e.contains("m.csv:1") && e.contains("expected a column `value`"), "{e}");
+}
