@@ -80,7 +80,15 @@ fn hidden_values(dir: &Path, deck_text: &str, loads: &[f64], response: &str) -> 
 
 /// Writes `measured.csv` (values plus N(0, sd²) noise, seeded) and a study over the baseline
 /// template; runs the analysis into `out`; returns verdict.json.
-fn analyse(dir: &Path, out: &Path, loads: &[f64], values: &[f64], sd: f64, response: &str, seed: u64) -> serde_json::Value {
+fn analyse(
+    dir: &Path,
+    out: &Path,
+    loads: &[f64],
+    values: &[f64],
+    sd: f64,
+    response: &str,
+    seed: u64,
+) -> serde_json::Value {
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
     let mut csv = String::from("load,value,sd\n");
     for (l, v) in loads.iter().zip(values) {
@@ -130,7 +138,11 @@ fn hidden_friction_is_named_recovered_and_the_null_case_is_clean() {
     let p = v["parameter"]["value"].as_f64().unwrap();
     assert!((p / 0.45 - 1.0).abs() < 0.10, "tan_phi {p}");
     assert!(v["gain"].as_f64().unwrap() >= 0.5, "{v:#}");
-    assert!(std::fs::read_to_string(out.join("extended.deck")).unwrap().contains("0.4"));
+    assert!(
+        std::fs::read_to_string(out.join("extended.deck"))
+            .unwrap()
+            .contains("0.4")
+    );
 
     // Null: the baseline deck itself plus noise.
     let values = hidden_values(&tmp.path().join("h0"), &base, &LOADS, LATERAL);
@@ -152,9 +164,13 @@ fn bad_study_files_get_clear_errors() {
         assert_eq!(code, 1, "{so}\n{se}");
         se
     };
-    let ok = "deck = \"t.deck.in\"\nresponse = \"lateral_resistance(master=0)\"\nmeasured = \"m.csv\"\n";
+    let ok =
+        "deck = \"t.deck.in\"\nresponse = \"lateral_resistance(master=0)\"\nmeasured = \"m.csv\"\n";
     let e = study(&format!("{ok}candidates = [\"friction\", \"magic\"]\n"));
-    assert!(e.contains("s.toml:4") && e.contains("magic") && e.contains("friction, stiffness"), "{e}");
+    assert!(
+        e.contains("s.toml:4") && e.contains("magic") && e.contains("friction, stiffness"),
+        "{e}"
+    );
     let e = study(&format!("{ok}replicates = 0\n"));
     assert!(e.contains("s.toml:4") && e.contains("replicates"), "{e}");
     let e = study(&format!("{ok}held_out = [\"load = 999\"]\n"));
@@ -165,11 +181,20 @@ fn bad_study_files_get_clear_errors() {
     assert!(e.contains("s.toml:2") && e.contains("peak_magic"), "{e}");
     std::fs::write(d.join("m.csv"), "load,value\n100,70\n200,x\n").unwrap();
     let e = study(ok);
-    assert!(e.contains("m.csv:3") && e.contains("`value`") && e.contains("found `x`"), "{e}");
+    assert!(
+        e.contains("m.csv:3") && e.contains("`value`") && e.contains("found `x`"),
+        "{e}"
+    );
     std::fs::write(d.join("m.csv"), "force,value\n100,70\n200,80\n300,90\n").unwrap();
     let e = study(ok);
-    assert!(e.contains("force") && e.contains("not a placeholder"), "{e}");
+    assert!(
+        e.contains("force") && e.contains("not a placeholder"),
+        "{e}"
+    );
     std::fs::write(d.join("m.csv"), "load,val\n100,70\n").unwrap();
     let e = study(ok);
-    assert!(e.contains("m.csv:1") && e.contains("expected a column `value`"), "{e}");
+    assert!(
+        e.contains("m.csv:1") && e.contains("expected a column `value`"),
+        "{e}"
+    );
 }

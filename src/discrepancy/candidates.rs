@@ -366,10 +366,7 @@ mod tests {
         let f = deck_facts("d", DECK).unwrap();
         assert_eq!((f.nmat, f.tan_phi_ref, f.kn_ref), (2, 0.6, 4e7));
         let t = Candidate::Friction.edit("d", DECK, &f, &[1.2]).unwrap();
-        assert!(
-            t.contains("2e7 1e7 1.2\n2e7 1e7 0.6\n4e7 2e7 1.2\n"),
-            "{t}"
-        );
+        assert!(t.contains("2e7 1e7 1.2\n2e7 1e7 0.6\n4e7 2e7 1.2\n"), "{t}");
         assert!(t.starts_with("// two materials\n3\n"));
         let t = Candidate::Stiffness.edit("d", DECK, &f, &[8e7]).unwrap();
         assert!(

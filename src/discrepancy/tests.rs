@@ -112,5 +112,12 @@ fn unknown_noise_uses_t_and_f_tests() {
     let v = analyse(&s, &facts(), &mut Formula).unwrap();
     assert!(v.tests[0].method.contains("one-sample t"), "{:?}", v.tests);
     assert_eq!(v.cause, "friction");
-    assert!(v.ranking[0].improvement.as_ref().unwrap().method.contains("F"));
+    assert!(
+        v.ranking[0]
+            .improvement
+            .as_ref()
+            .unwrap()
+            .method
+            .contains("F")
+    );
 }
