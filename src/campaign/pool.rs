@@ -28,7 +28,8 @@ struct Running {
     bar: ProgressBar,
 }
 
-/// The last progress line of a member's log (`cycle ... (RUNN a/b) ...` or a command line).
+/// The last progress line of a member's log (`stage 1/2, RUNN 1/3, deck 45% ...: cycle ...` or
+/// a command line).
 fn last_progress(dir: &Path) -> String {
     use std::io::{Read, Seek, SeekFrom};
     let Ok(mut f) = std::fs::File::open(dir.join(member::LOG_FILE)) else {
@@ -45,9 +46,9 @@ fn last_progress(dir: &Path) -> String {
         .rev()
         .find(|l| !l.trim().is_empty())
         .map(|l| {
-            // "cycle N (RUNN a/b): time ..." → "cycle N (RUNN a/b)"
+            // "stage 1/2, RUNN 1/3, deck 45% (...), ETA 12 s: cycle ..." → the part before ": cycle"
             let l = l.trim();
-            l.split(": time")
+            l.split(": cycle")
                 .next()
                 .unwrap_or(l)
                 .chars()

@@ -21,6 +21,7 @@ pub mod bc;
 pub mod extra_files;
 pub mod force_means;
 pub mod model_snapshot;
+pub mod progress;
 pub mod refused;
 pub mod registry;
 pub mod session;

@@ -71,17 +71,20 @@ impl Command for Runn {
         }
         s.force_means.reset();
         let eliminated_before = s.world("RUNN")?.eliminations().len();
+        let (stage, command) = (s.state.pos.stage, s.state.pos.command);
+        s.deck_progress.begin_runn(stage, command, start);
         let bar = (s.progress == Progress::Bar).then(|| {
-            let b = indicatif::ProgressBar::new(n);
+            let w = s.deck_progress.at(stage, start);
+            let b = indicatif::ProgressBar::new(w.total);
             b.set_style(
-                indicatif::ProgressStyle::with_template(
-                    "RUNN {pos}/{len} cycles [{bar:30}] {per_sec} ETA {eta}",
-                )
-                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+                indicatif::ProgressStyle::with_template("[{bar:30}] {msg}")
+                    .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
             );
-            b.set_position(start);
+            b.set_position(w.done);
+            b.set_message(w.line());
             b
         });
+        let mut bar_clock = std::time::Instant::now();
         for c in start..n {
             let w = s.world("RUNN")?;
             w.step()?;
@@ -106,13 +109,17 @@ impl Command for Runn {
                 if let Some(o) = &mut s.outputs {
                     let row = o.on_print(&snap)?;
                     if s.progress == Progress::Lines {
+                        use super::progress::{grouped, sig};
+                        let w = s.deck_progress.at(stage, c1);
                         eprintln!(
-                            "cycle {} (RUNN {c1}/{n}): time {:e} s, kinetic energy {:e} J, {} contacts, {:.0} cycles/s",
-                            snap.cycle,
-                            snap.time,
-                            row.kinetic_energy,
-                            row.contacts,
-                            row.cycles_per_s
+                            "{}: cycle {} ({}/{} of this RUNN): t = {} s, kinetic energy {} J, {} contacts",
+                            w.line(),
+                            grouped(snap.cycle),
+                            grouped(c1),
+                            grouped(n),
+                            sig(snap.time, 4),
+                            sig(row.kinetic_energy, 4),
+                            row.contacts
                         );
                     }
                 }
@@ -150,8 +157,12 @@ impl Command for Runn {
             }
             if let Some(b) = &bar
                 && (c1 % 64 == 0 || c1 == n)
+                && (bar_clock.elapsed().as_millis() >= 500 || c1 == n)
             {
-                b.set_position(c1);
+                bar_clock = std::time::Instant::now();
+                let w = s.deck_progress.at(stage, c1);
+                b.set_position(w.done);
+                b.set_message(w.line());
             }
             if s.stop_after_cycles.is_some_and(|k| s.cycles_here >= k) {
                 return Err(RunError::Stopped(s.cycles_here));

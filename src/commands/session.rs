@@ -233,6 +233,8 @@ pub struct Session {
     /// Running sums of each master's contact force for the print-interval means of
     /// `masters.csv` (see [`ForceMeans`]).
     pub force_means: ForceMeans,
+    /// The deck's stages and RUNNs for the progress lines (set by the interpreter).
+    pub deck_progress: super::progress::DeckProgress,
 }
 
 /// How RUNN reports progress.
@@ -259,6 +261,14 @@ impl SessionState {
         self.origin.clear();
         self.nind.clear();
     }
+}
+
+/// A command line the terminal shows under the progress bar too.
+fn notable(cmd: &str, effect: &str) -> bool {
+    matches!(cmd, "EHBK" | "EBKR" | "SKCT" | "MBLK" | "EBND")
+        || effect.contains("eliminated")
+        || effect.contains("interrupted")
+        || effect.contains("warning")
 }
 
 impl Session {
@@ -294,6 +304,7 @@ impl Session {
             progress,
             stop_after_cycles: None,
             cycles_here: 0,
+            deck_progress: Default::default(),
             force_means: ForceMeans::default(),
         }
     }
@@ -334,8 +345,15 @@ impl Session {
         if let Some(o) = &mut self.outputs {
             o.log().command(stage, cmd, effect)?;
         }
-        if self.progress == Progress::Lines {
-            eprintln!("stage {stage}: {cmd}: {effect}");
+        // Plain lines show every command; under the bar only what changes the sample or needs
+        // a look: deletions, eliminations, trims.
+        if self.progress == Progress::Lines
+            || (self.progress == Progress::Bar && notable(cmd, effect))
+        {
+            eprintln!(
+                "stage {stage}: {cmd}: {}",
+                super::progress::short_numbers(effect)
+            );
         }
         Ok(())
     }

@@ -199,6 +199,7 @@ fn drive(
     resuming: bool,
 ) -> Result<Finished, InterpError> {
     let path = s.state.settings.deck_path.clone();
+    s.deck_progress = crate::commands::progress::DeckProgress::from_listing(listing);
     for (si, stage) in listing.stages.iter().enumerate().skip(from.stage) {
         let continuing = resuming && si == from.stage;
         if !continuing {
