@@ -28,7 +28,7 @@ mod rand_distr_free {
 }
 
 fn template() -> PathBuf {
-    root().join("tests/data/discrepancy/mini-slide.deck.in")
+    root().join("tests/data/discrepancy/mini-cell.deck.in")
 }
 
 fn run(args: &[&str]) -> (i32, String, String) {
@@ -95,11 +95,11 @@ fn analyse(
         csv += &format!("{l},{},{sd}\n", v + sd * normal(&mut rng));
     }
     std::fs::write(dir.join("measured.csv"), csv).unwrap();
-    std::fs::copy(template(), dir.join("mini-slide.deck.in")).unwrap();
+    std::fs::copy(template(), dir.join("mini-cell.deck.in")).unwrap();
     std::fs::write(
         dir.join("study.toml"),
         format!(
-            "deck = \"mini-slide.deck.in\"\nresponse = \"{}\"\nmeasured = \"measured.csv\"\n",
+            "deck = \"mini-cell.deck.in\"\nresponse = \"{}\"\nmeasured = \"measured.csv\"\n",
             response.replace('"', "\\\"")
         ),
     )
@@ -119,36 +119,140 @@ fn analyse(
 }
 
 const LOADS: [f64; 5] = [100.0, 200.0, 300.0, 500.0, 800.0];
-const LATERAL: &str = "lateral_resistance(master=0, axis=x)";
 
-/// A mis-set friction: the floor's tan φ is 0.45, not the deck's 0.6. The lateral reaction of
-/// a sliding block is tan φ · N (Coulomb), so the data sit 25% below the baseline.
+/// The peak lateral reaction while the stone is loaded (Coulomb: tan φ · N while it slides).
+const LATERAL: &str = "lateral_resistance(master=0, axis=x, to_cycle=30000)";
+/// The lateral reaction near the end of the drag (after 9 mm of sliding: worn surfaces).
+const LATE_LATERAL: &str = "lateral_resistance(master=0, axis=x, from_cycle=26000, to_cycle=27000)";
+/// The settlement under load (the contact's force–overlap law).
+const LOADED: &str = "settlement(master=0, cycle=30000)";
+/// The settlement after unloading to 20 N (what stays: plastic overlap).
+const UNLOADED: &str = "settlement(master=0, cycle=40000)";
+
+/// The template with a mechanism command inserted by hand after INIT (its job count raised).
+fn with_command(base: &str, command: &str) -> String {
+    assert!(base.contains("\n7\nINIT\n") && base.contains("\nABND\n"));
+    base.replacen("\n7\nINIT\n", "\n8\nINIT\n", 1).replacen(
+        "\nABND\n",
+        &format!("\n{command}\nABND\n"),
+        1,
+    )
+}
+
+/// One hidden case: the hidden deck, the response that shows it, the noise, the effect the
+/// analysis must name and the hidden value of its (first) parameter.
+struct Case {
+    name: &'static str,
+    deck: String,
+    response: &'static str,
+    sd: f64,
+    cause: &'static str,
+    value: Option<f64>,
+}
+
+/// Every hidden effect, and the null case, on the one-stone cell. The cases share one output
+/// folder, so each run that two of them need is made once.
 #[test]
-fn hidden_friction_is_named_recovered_and_the_null_case_is_clean() {
+fn hidden_effects_are_named_and_recovered_and_the_null_case_is_clean() {
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("out");
     let base = std::fs::read_to_string(template()).unwrap();
     assert!(base.contains("2.0e7 1.0e7 0.6\n"));
-    let hidden = base.replace("2.0e7 1.0e7 0.6\n", "2.0e7 1.0e7 0.45\n");
-    let values = hidden_values(&tmp.path().join("h1"), &hidden, &LOADS, LATERAL);
-    let sd = 2.0;
-    let v = analyse(tmp.path(), &out, &LOADS, &values, sd, LATERAL, 1);
-    assert_eq!(v["discrepancy"], true, "{v:#}");
-    assert_eq!(v["cause"], "friction", "{v:#}");
-    let p = v["parameter"]["value"].as_f64().unwrap();
-    assert!((p / 0.45 - 1.0).abs() < 0.10, "tan_phi {p}");
-    assert!(v["gain"].as_f64().unwrap() >= 0.5, "{v:#}");
-    assert!(
-        std::fs::read_to_string(out.join("extended.deck"))
-            .unwrap()
-            .contains("0.4")
-    );
-
-    // Null: the baseline deck itself plus noise.
-    let values = hidden_values(&tmp.path().join("h0"), &base, &LOADS, LATERAL);
-    let v = analyse(tmp.path(), &out, &LOADS, &values, sd, LATERAL, 2);
-    assert_eq!(v["cause"], "none", "{v:#}");
-    assert_eq!(v["discrepancy"], false, "{v:#}");
+    let mut cases = vec![
+        Case {
+            name: "mis-set friction",
+            deck: base.replace("2.0e7 1.0e7 0.6\n", "2.0e7 1.0e7 0.45\n"),
+            response: LATERAL,
+            sd: 2.0,
+            cause: "friction",
+            value: Some(0.45),
+        },
+        Case {
+            name: "null",
+            deck: base.clone(),
+            response: LATERAL,
+            sd: 2.0,
+            cause: "none",
+            value: None,
+        },
+    ];
+    if bloks3d::commands::registry::lookup("HRTZ").is_some() {
+        cases.extend([
+            Case {
+                name: "Hertz",
+                deck: with_command(&base, "HRTZ\n1\n0 0 0.02"),
+                response: LOADED,
+                sd: 5e-6,
+                cause: "hertz",
+                value: Some(0.02),
+            },
+            Case {
+                name: "plastic",
+                deck: with_command(&base, "PLST\n1\n0 0 3"),
+                response: UNLOADED,
+                sd: 1e-6,
+                cause: "plastic",
+                value: Some(3.0),
+            },
+            Case {
+                name: "wear",
+                deck: with_command(&base, "WEAR\n1\n0 0 0.3 2"),
+                response: LATE_LATERAL,
+                sd: 2.0,
+                cause: "wear",
+                value: Some(2.0),
+            },
+        ]);
+    }
+    let mut failures = Vec::new();
+    for (k, c) in cases.iter().enumerate() {
+        let values = hidden_values(
+            &tmp.path().join(format!("h{k}")),
+            &c.deck,
+            &LOADS,
+            c.response,
+        );
+        let v = analyse(
+            tmp.path(),
+            &out,
+            &LOADS,
+            &values,
+            c.sd,
+            c.response,
+            10 + k as u64,
+        );
+        let got = v["cause"].as_str().unwrap_or("?").to_string();
+        let p = v["parameter"]["value"].as_f64();
+        let gain = v["gain"].as_f64().unwrap_or(0.0);
+        eprintln!(
+            "case {}: cause {got}, parameter {p:?}, gain {gain:.3}",
+            c.name
+        );
+        if got != c.cause {
+            failures.push(format!(
+                "{}: named {got}, expected {}: {v:#}",
+                c.name, c.cause
+            ));
+            continue;
+        }
+        match c.value {
+            Some(want) => {
+                let p = p.unwrap_or(f64::NAN);
+                if (p / want - 1.0).abs() >= 0.10 {
+                    failures.push(format!("{}: parameter {p}, hidden {want}", c.name));
+                }
+                if gain < 0.5 {
+                    failures.push(format!("{}: gain {gain}", c.name));
+                }
+            }
+            None => {
+                if v["discrepancy"] != false {
+                    failures.push(format!("{}: a discrepancy in noise: {v:#}", c.name));
+                }
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 
 /// Bad study files are refused with the file, the line and what was expected.

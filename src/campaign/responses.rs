@@ -43,8 +43,8 @@ pub const KINDS: &[(&str, &str, &str)] = &[
     ),
     (
         "lateral_resistance",
-        "master axis?",
-        "a master's peak horizontal reaction |(fx_mean, fy_mean)| (axis=x or y: one component) over masters.csv, N",
+        "master axis? from_cycle? to_cycle?",
+        "a master's peak horizontal reaction |(fx_mean, fy_mean)| (axis=x or y: one component) over masters.csv (the rows from_cycle..=to_cycle), N",
     ),
     (
         "kinetic_energy_final",
@@ -111,6 +111,10 @@ pub enum Response {
         master: u64,
         /// One horizontal component (`x` or `y`); default: the horizontal magnitude.
         axis: Option<char>,
+        /// First masters.csv cycle considered (default: the first row).
+        from_cycle: Option<u64>,
+        /// Last masters.csv cycle considered (default: the last row).
+        to_cycle: Option<u64>,
     },
     /// Final kinetic energy.
     KineticEnergyFinal,
@@ -290,9 +294,19 @@ impl Response {
                         ));
                     }
                 };
+                let (from_cycle, to_cycle) = (count("from_cycle")?, count("to_cycle")?);
+                if let (Some(a), Some(b)) = (from_cycle, to_cycle)
+                    && b < a
+                {
+                    return Err(format!(
+                        "lateral_resistance: expected from_cycle ≤ to_cycle, found {a} > {b}"
+                    ));
+                }
                 Response::LateralResistance {
                     master: count("master")?.unwrap_or(0),
                     axis,
+                    from_cycle,
+                    to_cycle,
                 }
             }
             "kinetic_energy_final" => Response::KineticEnergyFinal,
@@ -329,7 +343,12 @@ impl Response {
                 from_cycle,
             } => settlement(run, *master, at, *from_cycle),
             Response::AirVoids { lo, hi, cycle } => air_voids(run, *lo, *hi, *cycle),
-            Response::LateralResistance { master, axis } => lateral(run, *master, *axis),
+            Response::LateralResistance {
+                master,
+                axis,
+                from_cycle,
+                to_cycle,
+            } => lateral(run, *master, *axis, *from_cycle, *to_cycle),
             Response::KineticEnergyFinal => last_of(run, "kinetic_energy"),
             Response::Blocks => last_of(run, "blocks"),
             Response::BrokenMass => {
@@ -498,11 +517,21 @@ fn settlement(
     Ok(z0 - z1)
 }
 
-fn lateral(run: &Path, master: u64, axis: Option<char>) -> Result<f64, ResponseError> {
+fn lateral(
+    run: &Path,
+    master: u64,
+    axis: Option<char>,
+    from: Option<u64>,
+    to: Option<u64>,
+) -> Result<f64, ResponseError> {
     let (t, rows) = master_rows(run, master)?;
-    let (fx, fy) = (t.col("fx_mean")?, t.col("fy_mean")?);
+    let (fx, fy, cy) = (t.col("fx_mean")?, t.col("fy_mean")?, t.col("cycle")?);
     let mut best = f64::NEG_INFINITY;
     for &r in &rows {
+        let c = t.num(r, cy)?;
+        if from.is_some_and(|f| c < f as f64) || to.is_some_and(|e| c > e as f64) {
+            continue;
+        }
         let (x, y) = (t.num(r, fx)?, t.num(r, fy)?);
         let v = match axis {
             Some('x') => x.abs(),
@@ -510,6 +539,13 @@ fn lateral(run: &Path, master: u64, axis: Option<char>) -> Result<f64, ResponseE
             None => x.hypot(y),
         };
         best = best.max(v);
+    }
+    if best == f64::NEG_INFINITY {
+        return err(format!(
+            "lateral_resistance: master {master} has no masters.csv row between cycles {} and {}",
+            from.map_or("the first".to_string(), |c| c.to_string()),
+            to.map_or("the last".to_string(), |c| c.to_string())
+        ));
     }
     Ok(best)
 }
