@@ -8,7 +8,11 @@
 use super::bodies::Bodies;
 use super::body::{Block, Other};
 use super::detect::detect_blocks;
-use super::law::{ContactLaw, LawConstants, PairForce, PointForce, ShearHistory, SideMotion};
+use super::law::{
+    ContactLaw, LawConstants, MechInput, PairForce, PointForce, ShearHistory, SideMotion,
+    mech_pair_force, mech_point_forces,
+};
+use super::mech::{MechState, PairMech, SlotMech, e_star, g_star};
 use super::par::for_each_mut;
 use super::params::{InitParams, Model, PairProps};
 use crate::contact::grid::CellGrid;
@@ -39,6 +43,10 @@ pub struct PairSlot {
     pub hist: ShearHistory,
     /// Forces of this step.
     pub force: PairForce,
+    /// State of the model extensions (docs/mechanisms.md); not in the slot's own serde form:
+    /// restarts of format version 3 carry it beside the slots (world.rs).
+    #[serde(skip)]
+    pub mech: SlotMech,
 }
 
 impl PairSlot {
@@ -59,6 +67,7 @@ impl PairSlot {
             moved: 0.0,
             hist: ShearHistory::default(),
             force: PairForce::default(),
+            mech: SlotMech::default(),
         }
     }
     /// Key for ordering: (A, B).
@@ -161,8 +170,52 @@ fn side_of(a: &Block) -> SideMotion {
     }
 }
 
+/// What the law of a pair with mechanisms `pm` needs beyond the pair table: E*, G*, R* (HRTZ)
+/// and the wear work W of both surfaces (WEAR; 0 where `state` is `None`).
+pub(super) fn mech_input(
+    model: &Model,
+    bodies: &Bodies,
+    s: &PairSlot,
+    pm: &PairMech,
+    state: Option<&MechState>,
+) -> MechInput {
+    let a = &bodies.blocks[s.a as usize];
+    let mut mi = MechInput {
+        mech: *pm,
+        e_star: 0.0,
+        g_star: 0.0,
+        r_star: 0.0,
+        wear_work: 0.0,
+    };
+    if let Some(h) = pm.hertz {
+        let mb = match s.b {
+            Other::Block(j) => bodies.blocks[j as usize].material,
+            Other::Plane(k) => bodies.planes[k as usize].material,
+        };
+        let (m1, m2) = (&model.materials[a.material], &model.materials[mb]);
+        mi.e_star = e_star(m1, m2);
+        mi.g_star = g_star(m1, m2);
+        mi.r_star = if h.radius > 0.0 {
+            h.radius
+        } else {
+            match s.b {
+                Other::Block(j) => 0.5 * a.size().min(bodies.blocks[j as usize].size()),
+                Other::Plane(_) => 0.5 * a.size(),
+            }
+        };
+    }
+    if let (Some(_), Some(st)) = (pm.wear, state) {
+        mi.wear_work = st.block(s.a as usize)
+            + match s.b {
+                Other::Block(j) => st.block(j as usize),
+                Other::Plane(k) => st.plane(k as usize),
+            };
+    }
+    mi
+}
+
 /// The law's constants of this cycle (facts §4.1).
-fn law_constants(model: &Model) -> LawConstants {
+pub(super) fn law_constants(model: &Model) -> LawConstants {
     let k = &model.params.consts;
     LawConstants {
         dt: k.dt,
@@ -190,6 +243,19 @@ impl Contacts {
             Other::Plane(k) => bodies.planes[k as usize].material,
         };
         model.pairs.get(bodies.blocks[s.a as usize].material, mb)
+    }
+
+    /// The mechanisms of a slot's material pair, if any is on.
+    pub(super) fn mech_of<'m>(
+        model: &'m Model,
+        bodies: &Bodies,
+        s: &PairSlot,
+    ) -> Option<&'m PairMech> {
+        let mb = match s.b {
+            Other::Block(j) => bodies.blocks[j as usize].material,
+            Other::Plane(k) => bodies.planes[k as usize].material,
+        };
+        model.mech.get(bodies.blocks[s.a as usize].material, mb)
     }
 
     /// Whether the candidate lists must be rebuilt this cycle: first cycle, a change of the
@@ -333,6 +399,7 @@ impl Contacts {
         &mut self,
         bodies: &Bodies,
         model: &Model,
+        mech: &MechState,
         first_cycle: bool,
     ) -> (std::time::Duration, std::time::Duration) {
         let params = &model.params;
@@ -382,6 +449,7 @@ impl Contacts {
                 s.geom.gap = f64::INFINITY;
                 s.hist = ShearHistory::default();
                 s.force = PairForce::default();
+                s.mech = SlotMech::default();
             } else {
                 s.has_plane = true;
             }
@@ -397,7 +465,25 @@ impl Contacts {
             let a = &blocks[s.a as usize];
             let (mb, mat_b) = side_b(bodies, s.b);
             let props = pairs.get(a.material, mat_b);
-            s.force = law.pair_force(&s.geom, &side_of(a), &mb, props, &lk, &mut s.hist);
+            match model.mech.get(a.material, mat_b) {
+                None => {
+                    s.force = law.pair_force(&s.geom, &side_of(a), &mb, props, &lk, &mut s.hist);
+                }
+                Some(pm) => {
+                    let mi = mech_input(model, bodies, s, pm, Some(mech));
+                    s.force = mech_pair_force(
+                        law,
+                        &s.geom,
+                        &side_of(a),
+                        &mb,
+                        props,
+                        &mi,
+                        &lk,
+                        &mut s.hist,
+                        &mut s.mech,
+                    );
+                }
+            }
         });
         let t2 = std::time::Instant::now();
         (t1 - t0, t2 - t1)
@@ -429,23 +515,64 @@ impl Contacts {
         plane_work
     }
 
+    /// After the law (serial, slot order): the frictional work of the WEAR pairs is booked
+    /// half to each surface, and the frictional and plastic work to the world's totals. Only
+    /// called when some pair has a mechanism.
+    pub(super) fn book_mech(&self, bodies: &Bodies, state: &mut MechState) {
+        if state.block_wear.len() < bodies.blocks.len() {
+            state.block_wear.resize(bodies.blocks.len(), 0.0);
+        }
+        if state.plane_wear.len() < bodies.planes.len() {
+            state.plane_wear.resize(bodies.planes.len(), 0.0);
+        }
+        for s in &self.slots {
+            if !s.has_plane {
+                continue;
+            }
+            let (w, p) = (s.mech.friction_work, s.mech.plastic_work);
+            if w != 0.0 {
+                state.block_wear[s.a as usize] += 0.5 * w;
+                match s.b {
+                    Other::Block(j) => state.block_wear[j as usize] += 0.5 * w,
+                    Other::Plane(k) => state.plane_wear[k as usize] += 0.5 * w,
+                }
+                state.friction_work += w;
+            }
+            state.plastic_work += p;
+        }
+    }
+
     /// The real contacts with their forces, in (A, B) order; the per-point forces come from
     /// the law that produced the pair's force ([`ContactLaw::point_forces`]).
     pub(super) fn reports<'a>(
         &'a self,
         bodies: &'a Bodies,
         model: &'a Model,
+        mech: &'a MechState,
     ) -> impl Iterator<Item = ContactReport> + 'a {
         let lk = law_constants(model);
         self.slots.iter().filter(|s| s.touching()).map(move |s| {
             let a = &bodies.blocks[s.a as usize];
             let (mb, mat_b) = side_b(bodies, s.b);
             let props = model.pairs.get(a.material, mat_b);
-            let point_forces =
-                model
-                    .params
-                    .law
-                    .point_forces(&s.geom, &side_of(a), &mb, props, &lk, &s.hist);
+            let law = model.params.law;
+            let point_forces = match model.mech.get(a.material, mat_b) {
+                None => law.point_forces(&s.geom, &side_of(a), &mb, props, &lk, &s.hist),
+                Some(pm) => {
+                    let mi = mech_input(model, bodies, s, pm, Some(mech));
+                    mech_point_forces(
+                        law,
+                        &s.geom,
+                        &side_of(a),
+                        &mb,
+                        props,
+                        &mi,
+                        &lk,
+                        &s.hist,
+                        &s.mech,
+                    )
+                }
+            };
             ContactReport {
                 a: s.a as usize,
                 b: s.b,

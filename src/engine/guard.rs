@@ -4,7 +4,8 @@
 
 use super::bodies::Bodies;
 use super::body::Other;
-use super::contacts::Contacts;
+use super::contacts::{Contacts, law_constants, mech_input};
+use super::law::mech_stored_energy;
 pub use super::error::EngineError;
 pub use super::params::GuardParams;
 use super::params::{LawKind, Model};
@@ -147,6 +148,18 @@ pub(super) fn elastic_energy(model: &Model, bodies: &Bodies, contacts: &Contacts
             continue;
         }
         let pp = Contacts::props(model, bodies, s);
+        if let Some(pm) = Contacts::mech_of(model, bodies, s) {
+            let mi = mech_input(model, bodies, s, pm, None);
+            e += mech_stored_energy(
+                model.params.law,
+                &s.geom,
+                pp,
+                &mi,
+                &law_constants(model),
+                &s.mech,
+            );
+            continue;
+        }
         for pt in &s.geom.points {
             let d = -pt.overlap;
             if d > 0.0 {

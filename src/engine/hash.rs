@@ -22,9 +22,11 @@ impl World {
         bincode::serde::encode_to_vec(self, bincode::config::standard()).unwrap_or_default()
     }
 
-    /// Hash of the full physical state.
+    /// Hash of the full physical state: over the restart layout, without its version-3
+    /// mechanism tail when the world has no mechanism state (so a legacy deck's fingerprint is
+    /// the one earlier format versions gave).
     pub fn state_hash(&self) -> u64 {
-        fnv1a(&self.state_bytes())
+        fnv1a(&self.hashed_bytes())
     }
 
     /// `state_hash` as 16 hex digits, as `inspect` and run logs print it.

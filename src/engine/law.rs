@@ -3,6 +3,7 @@
 //! into the force and moments on both bodies. Detection and integration do not know which law
 //! runs, so later physics (other stiffness laws, breakage, wear) plugs in here.
 
+use super::mech::{PairMech, SlotMech, Wear};
 use super::params::{LawKind, PairProps};
 use crate::contact::ContactGeometry;
 use crate::geom::Vec3;
@@ -121,7 +122,13 @@ impl ContactLaw for LawKind {
         k: &LawConstants,
         hist: &mut ShearHistory,
     ) -> PairForce {
-        common_plane_law(geom, a, b, props, k, hist, self.variant())
+        let law = Legacy {
+            props,
+            k,
+            variant: self.variant(),
+        };
+        let mut work = 0.0;
+        common_plane_law(geom, a, b, k, hist, &law, &mut work)
     }
 
     fn point_forces(
@@ -133,7 +140,11 @@ impl ContactLaw for LawKind {
         k: &LawConstants,
         hist: &ShearHistory,
     ) -> Vec<PointForce> {
-        let variant = self.variant();
+        let law = Legacy {
+            props,
+            k,
+            variant: self.variant(),
+        };
         let dsum: f64 = geom
             .points
             .iter()
@@ -142,14 +153,14 @@ impl ContactLaw for LawKind {
             .sum();
         let mut out = vec![PointForce::default(); geom.points.len()];
         if dsum > 0.0 {
-            per_point(geom, a, b, props, k, hist, dsum, variant, |i, f| out[i] = f);
+            per_point(geom, a, b, k, hist, dsum, &law, |i, f| out[i] = f);
         }
         out
     }
 }
 
 impl LawKind {
-    fn variant(&self) -> Variant {
+    pub(super) fn variant(&self) -> Variant {
         match self {
             LawKind::Bloks3d => Variant::Bloks3d,
             LawKind::Linear => Variant::Linear,
@@ -157,8 +168,9 @@ impl LawKind {
     }
 }
 
-#[derive(Clone, Copy, PartialEq)]
-enum Variant {
+/// The dashpot and spring form of a [`LawKind`].
+#[derive(Clone, Copy, PartialEq, Debug)]
+pub(super) enum Variant {
     Bloks3d,
     Linear,
 }
@@ -173,14 +185,20 @@ enum Variant {
 /// 4. dashpots per point from the relative velocity there;
 /// 5. tension cut: a final Fn ≤ 0 zeroes the point;
 /// 6. A receives Fs_i − Fn_i·n at the point, B the opposite; moments r × F about centres.
-fn common_plane_law(
+///
+/// `law` gives the normal spring of a point, the shear stiffness and tan φ: [`Legacy`] for the
+/// original's pair table, [`MechLaw`] for a pair with a model extension. Where
+/// `L::BOOK_WORK`, `work` receives the frictional work of the step: the Coulomb cap removes
+/// the slip (|Fs_trial| − cap)/ks at the force cap, so W = cap·(|Fs_trial| − cap)/ks.
+#[inline]
+fn common_plane_law<L: PairLaw>(
     geom: &ContactGeometry,
     a: &SideMotion,
     b: &SideMotion,
-    props: &PairProps,
     k: &LawConstants,
     hist: &mut ShearHistory,
-    variant: Variant,
+    law: &L,
+    work: &mut f64,
 ) -> PairForce {
     let n = geom.plane.normal;
     let mut out = PairForce::default();
@@ -195,7 +213,7 @@ fn common_plane_law(
         mean += p.position * w;
         let d = -p.overlap;
         if d > 0.0 {
-            fns += normal_spring(d, props, k, variant);
+            fns += law.spring(d);
             dsum += d;
             out.active_points += 1;
             if d > out.max_depth {
@@ -219,11 +237,15 @@ fn common_plane_law(
     let mut fs = hist.shear - n * n.dot(&hist.shear);
     let vrel = b.at(&mean) - a.at(&mean);
     let vs = vrel - n * n.dot(&vrel);
-    fs += vs * (props.ks * k.dt);
-    let cap = fns * props.tan_phi;
+    let ks = law.ks();
+    fs += vs * (ks * k.dt);
+    let cap = fns * law.tan_phi();
     let mag = fs.norm();
     hist.slipped = false;
     if mag > cap {
+        if L::BOOK_WORK && ks > 0.0 {
+            *work = cap * (mag - cap) / ks;
+        }
         fs *= if mag > 0.0 { cap / mag } else { 0.0 };
         hist.slipped = true;
     }
@@ -231,7 +253,7 @@ fn common_plane_law(
     let mut fa = Vec3::zeros();
     let mut ma = Vec3::zeros();
     let mut mb = Vec3::zeros();
-    per_point(geom, a, b, props, k, hist, dsum, variant, |i, pf| {
+    per_point(geom, a, b, k, hist, dsum, law, |i, pf| {
         let p = &geom.points[i];
         let f = pf.on_a(&n);
         fa += f;
@@ -249,15 +271,14 @@ fn common_plane_law(
 /// carries a force, in point order. `dsum` is Σd over the penetrating points.
 #[allow(clippy::too_many_arguments)]
 #[inline]
-fn per_point(
+fn per_point<L: PairLaw>(
     geom: &ContactGeometry,
     a: &SideMotion,
     b: &SideMotion,
-    props: &PairProps,
     k: &LawConstants,
     hist: &ShearHistory,
     dsum: f64,
-    variant: Variant,
+    law: &L,
     mut sink: impl FnMut(usize, PointForce),
 ) {
     let n = geom.plane.normal;
@@ -268,7 +289,7 @@ fn per_point(
         if d <= 0.0 {
             continue;
         }
-        let mut fn_i = normal_spring(d, props, k, variant);
+        let mut fn_i = law.spring(d);
         let mut fs_i = if hist.slipped {
             fs * (d / dsum)
         } else {
@@ -277,7 +298,7 @@ fn per_point(
         let v = b.at(&p.position) - a.at(&p.position);
         let vn = v.dot(&n);
         let vt = v - n * vn;
-        match variant {
+        match law.variant() {
             Variant::Bloks3d => {
                 let dn = (k.aa3 * vn).clamp(-0.9 * fn_i, 0.9 * fn_i);
                 fn_i -= dn;
@@ -311,6 +332,288 @@ fn normal_spring(d: f64, props: &PairProps, k: &LawConstants, variant: Variant) 
     match variant {
         Variant::Bloks3d => props.kn * d + props.k1 * d.powf(k.power2),
         Variant::Linear => props.kn * d,
+    }
+}
+
+/// What [`common_plane_law`] asks of a pair's law: the normal spring force of a point at depth
+/// d, the shear stiffness, the friction coefficient and the dashpot form.
+pub(super) trait PairLaw {
+    /// Whether the law wants the frictional work of the step.
+    const BOOK_WORK: bool;
+    /// Normal spring force at a point of depth d > 0.
+    fn spring(&self, d: f64) -> f64;
+    /// Shear stiffness of the increment ΔFs = ks·v_s·DT.
+    fn ks(&self) -> f64;
+    /// tan φ of the Coulomb cap.
+    fn tan_phi(&self) -> f64;
+    /// The dashpot form.
+    fn variant(&self) -> Variant;
+}
+
+/// The law of the pair table (facts §4.7): every pair of a legacy deck.
+pub(super) struct Legacy<'a> {
+    props: &'a PairProps,
+    k: &'a LawConstants,
+    variant: Variant,
+}
+
+impl PairLaw for Legacy<'_> {
+    const BOOK_WORK: bool = false;
+    #[inline]
+    fn spring(&self, d: f64) -> f64 {
+        normal_spring(d, self.props, self.k, self.variant)
+    }
+    #[inline]
+    fn ks(&self) -> f64 {
+        self.props.ks
+    }
+    #[inline]
+    fn tan_phi(&self) -> f64 {
+        self.props.tan_phi
+    }
+    #[inline]
+    fn variant(&self) -> Variant {
+        self.variant
+    }
+}
+
+/// What a pair with a model extension needs beyond its [`PairProps`] (docs/mechanisms.md).
+#[derive(Clone, Copy, Debug)]
+pub struct MechInput {
+    /// The pair's mechanisms.
+    pub mech: PairMech,
+    /// E* of the two materials (HRTZ).
+    pub e_star: f64,
+    /// G* of the two materials (HRTZ).
+    pub g_star: f64,
+    /// R* (m) of the pair (HRTZ): the record's radius, or half the smaller block's size.
+    pub r_star: f64,
+    /// W: frictional work booked to the two surfaces so far (J) (WEAR).
+    pub wear_work: f64,
+}
+
+/// The normal spring of a pair with a model extension.
+#[derive(Clone, Copy, Debug)]
+enum MechNormal {
+    /// The pair table's spring (facts §4.7).
+    Table { kn: f64, k1: f64, power2: f64 },
+    /// HRTZ: the pair carries Fn = (4/3)·E*·√R*·d_max^(3/2) (Hertz 1882), shared among the
+    /// penetrating points by d_i/Σd.
+    Hertz { fn_pair: f64, dsum: f64 },
+    /// PLST (Walton & Braun 1986): min(kn·d, k_u·(d − δp)), never negative.
+    Plastic { kn: f64, ku: f64, dp: f64 },
+}
+
+/// The law of a pair with a model extension (HRTZ, WEAR, PLST).
+pub(super) struct MechLaw {
+    normal: MechNormal,
+    ks: f64,
+    tan_phi: f64,
+    variant: Variant,
+}
+
+impl PairLaw for MechLaw {
+    const BOOK_WORK: bool = true;
+    #[inline]
+    fn spring(&self, d: f64) -> f64 {
+        match self.normal {
+            MechNormal::Table { kn, k1, power2 } => match self.variant {
+                Variant::Bloks3d => kn * d + k1 * d.powf(power2),
+                Variant::Linear => kn * d,
+            },
+            MechNormal::Hertz { fn_pair, dsum } => fn_pair * (d / dsum),
+            MechNormal::Plastic { kn, ku, dp } => (kn * d).min(ku * (d - dp)).max(0.0),
+        }
+    }
+    fn ks(&self) -> f64 {
+        self.ks
+    }
+    fn tan_phi(&self) -> f64 {
+        self.tan_phi
+    }
+    fn variant(&self) -> Variant {
+        self.variant
+    }
+}
+
+/// Largest depth and Σd over the penetrating points.
+fn depths(geom: &ContactGeometry) -> (f64, f64) {
+    let (mut dmax, mut dsum) = (0.0f64, 0.0);
+    for p in &geom.points {
+        let d = -p.overlap;
+        if d > 0.0 {
+            dsum += d;
+            dmax = dmax.max(d);
+        }
+    }
+    (dmax, dsum)
+}
+
+/// Hertz's normal force of a sphere-equivalent contact: Fn = (4/3)·E*·√R*·d^(3/2)
+/// (Hertz 1882; Johnson 1985, Eq. 4.23).
+#[inline]
+pub fn hertz_force(e_star: f64, r_star: f64, d: f64) -> f64 {
+    4.0 / 3.0 * e_star * r_star.sqrt() * d * d.sqrt()
+}
+
+/// Mindlin's tangential stiffness kt = 8·G*·√(R*·d) (Mindlin 1949; a = √(R*·d)).
+#[inline]
+pub fn mindlin_stiffness(g_star: f64, r_star: f64, d: f64) -> f64 {
+    8.0 * g_star * (r_star * d).sqrt()
+}
+
+/// The friction of a worn pair: tan φ(W) = r + (tan φ₀ − r)·e^(−W/w0) (docs/mechanisms.md).
+#[inline]
+pub fn worn_tan_phi(tan_phi0: f64, wear: &Wear, w: f64) -> f64 {
+    wear.tan_phi_r + (tan_phi0 - wear.tan_phi_r) * (-w / wear.w0).exp()
+}
+
+/// The law of a pair with mechanisms, with the plastic overlap `dp` it uses.
+fn mech_law(
+    law: LawKind,
+    props: &PairProps,
+    k: &LawConstants,
+    mi: &MechInput,
+    geom: &ContactGeometry,
+    dp: f64,
+) -> MechLaw {
+    let (dmax, dsum) = depths(geom);
+    let mut ks = props.ks;
+    let normal = if let Some(_h) = mi.mech.hertz {
+        if dmax > 0.0 {
+            ks = mindlin_stiffness(mi.g_star, mi.r_star, dmax);
+        }
+        MechNormal::Hertz {
+            fn_pair: hertz_force(mi.e_star, mi.r_star, dmax),
+            dsum,
+        }
+    } else if let Some(p) = mi.mech.plastic {
+        MechNormal::Plastic {
+            kn: props.kn,
+            ku: props.kn * p.k_ratio,
+            dp,
+        }
+    } else {
+        MechNormal::Table {
+            kn: props.kn,
+            k1: props.k1,
+            power2: k.power2,
+        }
+    };
+    let tan_phi = match &mi.mech.wear {
+        Some(w) => worn_tan_phi(props.tan_phi, w, mi.wear_work),
+        None => props.tan_phi,
+    };
+    MechLaw {
+        normal,
+        ks,
+        tan_phi,
+        variant: law.variant(),
+    }
+}
+
+/// The plastic overlap after this step's geometry: δp = max(δp_old, d_max·(1 − 1/k_ratio))
+/// (Walton & Braun 1986: unloading from d_max along k_u = k_ratio·kn reaches zero force at
+/// d_max − kn·d_max/k_u).
+fn plastic_overlap(mi: &MechInput, geom: &ContactGeometry, old: f64) -> f64 {
+    match mi.mech.plastic {
+        Some(p) => {
+            let (dmax, _) = depths(geom);
+            old.max(dmax * (1.0 - 1.0 / p.k_ratio))
+        }
+        None => old,
+    }
+}
+
+/// [`ContactLaw::pair_force`] of a pair with model extensions (docs/mechanisms.md): the same
+/// common-plane structure with the HRTZ or PLST spring, Mindlin's shear stiffness for HRTZ and
+/// the worn friction for WEAR. Updates the pair's plastic overlap and books the step's
+/// frictional work (WEAR pairs) and plastic work (PLST pairs, Fns·Δδp) into `st`.
+#[allow(clippy::too_many_arguments)]
+pub fn mech_pair_force(
+    law: LawKind,
+    geom: &ContactGeometry,
+    a: &SideMotion,
+    b: &SideMotion,
+    props: &PairProps,
+    mi: &MechInput,
+    k: &LawConstants,
+    hist: &mut ShearHistory,
+    st: &mut SlotMech,
+) -> PairForce {
+    let dp_old = st.plastic;
+    let dp = plastic_overlap(mi, geom, dp_old);
+    let ml = mech_law(law, props, k, mi, geom, dp);
+    let mut work = 0.0;
+    let f = common_plane_law(geom, a, b, k, hist, &ml, &mut work);
+    st.plastic = dp;
+    st.plastic_work = f.normal_sum * (dp - dp_old);
+    st.friction_work = if mi.mech.wear.is_some() { work } else { 0.0 };
+    f
+}
+
+/// [`ContactLaw::point_forces`] of a pair with model extensions, from the state the last
+/// [`mech_pair_force`] left.
+#[allow(clippy::too_many_arguments)]
+pub fn mech_point_forces(
+    law: LawKind,
+    geom: &ContactGeometry,
+    a: &SideMotion,
+    b: &SideMotion,
+    props: &PairProps,
+    mi: &MechInput,
+    k: &LawConstants,
+    hist: &ShearHistory,
+    st: &SlotMech,
+) -> Vec<PointForce> {
+    let ml = mech_law(law, props, k, mi, geom, st.plastic);
+    let (_, dsum) = depths(geom);
+    let mut out = vec![PointForce::default(); geom.points.len()];
+    if dsum > 0.0 {
+        per_point(geom, a, b, k, hist, dsum, &ml, |i, f| out[i] = f);
+    }
+    out
+}
+
+/// Elastic energy stored in a pair with model extensions: HRTZ (8/15)·E*·√R*·d^(5/2) =
+/// (2/5)·Fn·d_max; PLST the recoverable Σ F_i²/(2·k_u) of each point; otherwise the table
+/// spring's ½kn·d² (+ K1·d^(p+1)/(p+1) for the original law).
+pub fn mech_stored_energy(
+    law: LawKind,
+    geom: &ContactGeometry,
+    props: &PairProps,
+    mi: &MechInput,
+    k: &LawConstants,
+    st: &SlotMech,
+) -> f64 {
+    let ml = mech_law(law, props, k, mi, geom, st.plastic);
+    let (dmax, _) = depths(geom);
+    match ml.normal {
+        MechNormal::Hertz { fn_pair, .. } => 0.4 * fn_pair * dmax,
+        MechNormal::Plastic { ku, .. } => geom
+            .points
+            .iter()
+            .map(|p| -p.overlap)
+            .filter(|&d| d > 0.0)
+            .map(|d| {
+                let f = ml.spring(d);
+                0.5 * f * f / ku
+            })
+            .sum(),
+        MechNormal::Table { kn, k1, power2 } => geom
+            .points
+            .iter()
+            .map(|p| -p.overlap)
+            .filter(|&d| d > 0.0)
+            .map(|d| {
+                0.5 * kn * d * d
+                    + if law == LawKind::Bloks3d {
+                        k1 * d.powf(power2 + 1.0) / (power2 + 1.0)
+                    } else {
+                        0.0
+                    }
+            })
+            .sum(),
     }
 }
 

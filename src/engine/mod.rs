@@ -44,6 +44,7 @@ pub mod integrate;
 pub mod law;
 pub mod master;
 pub mod master_bc;
+pub mod mech;
 mod par;
 pub mod params;
 pub mod plane;

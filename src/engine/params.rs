@@ -71,6 +71,8 @@ pub struct Model {
     pub materials: Vec<Material>,
     /// Contact properties per material pair.
     pub pairs: PairTable,
+    /// The model extensions switched on per material pair (HRTZ, WEAR, PLST; mech.rs).
+    pub mech: super::mech::MechTables,
 }
 
 impl Model {

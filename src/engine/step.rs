@@ -166,12 +166,15 @@ impl World {
         let t_ns_end = std::time::Instant::now();
         let (t_det, t_law) = self
             .contacts
-            .detect_and_force(&self.bodies, &self.model, c == 0);
+            .detect_and_force(&self.bodies, &self.model, &self.mech, c == 0);
         self.timings.detection += t_det;
         self.timings.forces += t_law;
         let t_df = t_ns_end.elapsed();
         // 12. Contact forces onto the blocks, in slot order (fixed, thread-independent).
         self.energy.work += self.contacts.apply_forces(&mut self.bodies, dt);
+        if self.model.mech.any() {
+            self.contacts.book_mech(&self.bodies, &mut self.mech);
+        }
         let total = self.clock.total_cycles;
         guard::check_overlap(&self.model, &self.bodies, &self.contacts, total)?;
         guard::check_energy(

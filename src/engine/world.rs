@@ -13,6 +13,7 @@ use super::error::EngineError;
 use super::guard::EnergyLedger;
 use super::integrate::refresh_corners;
 use super::master::Master;
+use super::mech::{MechState, MechTables, SlotMech};
 #[cfg(any(test, feature = "testkit"))]
 use super::master::MasterControl;
 use super::params::{
@@ -157,11 +158,14 @@ pub struct World {
     pub(super) clock: Clock,
     /// Energy guard: reference total energy and work put in since.
     pub(super) energy: EnergyLedger,
+    /// State of the model extensions (wear work of the surfaces, work totals; mech.rs).
+    pub(super) mech: MechState,
     pub(super) timings: StepTimings,
 }
 
 /// The restart layout of a world: its parts' fields in one fixed order (format versions 1 and
-/// 2; the in-memory grouping may change without changing a restart byte).
+/// 2 end at `energy`; version 3 appends `mech`; the in-memory grouping may change without
+/// changing a restart byte).
 #[derive(Serialize)]
 struct WorldRef<'a> {
     params: &'a Params,
@@ -181,6 +185,15 @@ struct WorldRef<'a> {
     restarted: bool,
     rebuild: bool,
     energy: &'a EnergyLedger,
+}
+
+/// What format version 3 appends to [`WorldRef`]: the mechanism tables, their world state and
+/// the per-slot state, one per slot in slot order.
+#[derive(Serialize, Deserialize, Default)]
+struct MechRepr {
+    tables: MechTables,
+    state: MechState,
+    slots: Vec<SlotMech>,
 }
 
 /// [`WorldRef`] owned, for reading.
@@ -205,8 +218,9 @@ struct WorldRepr {
     energy: EnergyLedger,
 }
 
-impl Serialize for World {
-    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+impl World {
+    /// The version-2 part of the layout.
+    fn layout_base(&self) -> WorldRef<'_> {
         WorldRef {
             params: &self.model.params,
             materials: &self.model.materials,
@@ -226,18 +240,81 @@ impl Serialize for World {
             rebuild: self.contacts.rebuild,
             energy: &self.energy,
         }
-        .serialize(s)
+    }
+
+    /// The version-3 tail.
+    fn layout_mech(&self) -> MechRepr {
+        MechRepr {
+            tables: self.model.mech.clone(),
+            state: self.mech.clone(),
+            slots: self.contacts.slots.iter().map(|s| s.mech).collect(),
+        }
+    }
+
+    /// Whether the world has no mechanism state at all (no table entry, no wear or plastic
+    /// work, no plastic overlap): then its state hash is that of the version-2 layout, so a
+    /// legacy deck's fingerprints do not change with the format version.
+    fn mech_is_empty(&self) -> bool {
+        !self.model.mech.any()
+            && self.model.mech.pairs.is_empty()
+            && self.mech == MechState::default()
+            && self
+                .contacts
+                .slots
+                .iter()
+                .all(|s| s.mech == SlotMech::default())
+    }
+
+    /// The bytes the state hash is taken over: the restart layout, without the version-3 tail
+    /// when the world has no mechanism state (see [`World::state_hash`]).
+    pub(super) fn hashed_bytes(&self) -> Vec<u8> {
+        let cfg = bincode::config::standard();
+        let r = if self.mech_is_empty() {
+            bincode::serde::encode_to_vec(self.layout_base(), cfg)
+        } else {
+            bincode::serde::encode_to_vec((self.layout_base(), self.layout_mech()), cfg)
+        };
+        // Encoding into a Vec cannot fail for these types; an empty encoding would still hash.
+        r.unwrap_or_default()
+    }
+}
+
+impl Serialize for World {
+    /// Format version 3: the version-2 fields, then the mechanisms (a tuple in bincode is its
+    /// parts one after the other).
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        (self.layout_base(), self.layout_mech()).serialize(s)
     }
 }
 
 impl<'de> Deserialize<'de> for World {
+    /// Reads the layout of the restart version being decoded
+    /// ([`crate::io::restart::decoding_version`]): version 1 and 2 files have no mechanisms.
     fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<World, D::Error> {
-        let r = WorldRepr::deserialize(d)?;
+        let (r, m) = if crate::io::restart::decoding_version() >= 3 {
+            <(WorldRepr, MechRepr)>::deserialize(d)?
+        } else {
+            (WorldRepr::deserialize(d)?, MechRepr::default())
+        };
+        let mut slots = r.slots;
+        if !m.slots.is_empty() {
+            if m.slots.len() != slots.len() {
+                return Err(serde::de::Error::custom(format!(
+                    "{} mechanism states for {} pair slots",
+                    m.slots.len(),
+                    slots.len()
+                )));
+            }
+            for (s, st) in slots.iter_mut().zip(m.slots) {
+                s.mech = st;
+            }
+        }
         Ok(World {
             model: Model {
                 params: r.params,
                 materials: r.materials,
                 pairs: r.pairs,
+                mech: m.tables,
             },
             bodies: Bodies {
                 blocks: r.blocks,
@@ -246,7 +323,7 @@ impl<'de> Deserialize<'de> for World {
                 planes: r.planes,
             },
             contacts: Contacts {
-                slots: r.slots,
+                slots,
                 skip: r.skip_materials,
                 rebuild: r.rebuild,
                 scratch: Default::default(),
@@ -262,6 +339,7 @@ impl<'de> Deserialize<'de> for World {
                 restarted: r.restarted,
             },
             energy: r.energy,
+            mech: m.state,
             timings: StepTimings::default(),
         })
     }
@@ -326,6 +404,7 @@ impl World {
                 },
                 materials: mats,
                 pairs: table,
+                mech: MechTables::default(),
             },
             bodies: Bodies::default(),
             contacts: Contacts {
@@ -338,6 +417,7 @@ impl World {
             eliminations: Vec::new(),
             clock: Clock::default(),
             energy: Default::default(),
+            mech: MechState::default(),
             timings: StepTimings::default(),
         })
     }
@@ -658,7 +738,7 @@ impl World {
 
     /// The real contacts with their forces, in (A, B) order.
     pub fn contacts(&self) -> impl Iterator<Item = ContactReport> + '_ {
-        self.contacts.reports(&self.bodies, &self.model)
+        self.contacts.reports(&self.bodies, &self.model, &self.mech)
     }
 
     /// Total kinetic energy of the live, moving blocks (summed in index order).

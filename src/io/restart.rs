@@ -29,9 +29,39 @@ pub const MAGIC: &[u8; 8] = b"BLOKS3DR";
 /// older variants), so every version-1 payload decodes unchanged as version 2: this build reads
 /// both ([`READS_VERSIONS`]). A build that reads only version 1 refuses a version-2 file with a
 /// clear message instead of a decode error on a BC it does not know.
-pub const FORMAT_VERSION: u32 = 2;
+///
+/// Version 3 (issue 16) appends the model extensions to the world (the HRTZ, WEAR and PLST
+/// tables, the wear work of the surfaces, the work totals and each pair slot's plastic
+/// overlap; docs/mechanisms.md). A version-1 or 2 payload is read with no mechanisms: the
+/// world's decoder asks [`decoding_version`] which layout it reads.
+pub const FORMAT_VERSION: u32 = 3;
 /// The restart format versions this build reads.
-pub const READS_VERSIONS: [u32; 2] = [1, 2];
+pub const READS_VERSIONS: [u32; 3] = [1, 2, 3];
+
+thread_local! {
+    static DECODING: std::cell::Cell<u32> = const { std::cell::Cell::new(FORMAT_VERSION) };
+}
+
+/// The format version of the payload being decoded on this thread ([`FORMAT_VERSION`] outside
+/// [`decode`]): the one switch by which a payload type reads an older layout.
+pub fn decoding_version() -> u32 {
+    DECODING.with(|v| v.get())
+}
+
+/// Sets [`decoding_version`] for the life of the guard.
+struct DecodingAs(u32);
+
+impl DecodingAs {
+    fn new(version: u32) -> DecodingAs {
+        DecodingAs(DECODING.with(|v| v.replace(version)))
+    }
+}
+
+impl Drop for DecodingAs {
+    fn drop(&mut self) {
+        DECODING.with(|v| v.set(self.0));
+    }
+}
 
 /// Where in a deck a restart was written.
 #[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -318,7 +348,7 @@ fn checked<'a>(r: &mut Reader<'a>, len: u64, what: &'static str) -> Result<&'a [
 fn decode_header<'a>(
     path: &'a Path,
     bytes: &'a [u8],
-) -> Result<(RestartHeader, Reader<'a>), RestartError> {
+) -> Result<(RestartHeader, u32, Reader<'a>), RestartError> {
     let mut r = Reader { path, bytes, at: 0 };
     let magic = r
         .take(8, "magic bytes")
@@ -357,7 +387,7 @@ fn decode_header<'a>(
         what: "header",
         detail: e.to_string(),
     })?;
-    Ok((header, r))
+    Ok((header, version, r))
 }
 
 /// Decodes a complete restart image.
@@ -365,7 +395,7 @@ pub fn decode<P: DeserializeOwned>(
     path: &Path,
     bytes: &[u8],
 ) -> Result<(RestartHeader, P), RestartError> {
-    let (header, mut r) = decode_header(path, bytes)?;
+    let (header, version, mut r) = decode_header(path, bytes)?;
     let plen = r.u64("payload length")?;
     let pbytes = checked(&mut r, plen, "payload")?;
     let extra = (bytes.len() - r.at) as u64;
@@ -375,6 +405,7 @@ pub fn decode<P: DeserializeOwned>(
             extra,
         });
     }
+    let _as = DecodingAs::new(version);
     let (payload, used) =
         bincode::serde::decode_from_slice(pbytes, config()).map_err(|e| RestartError::Decode {
             path: path.to_path_buf(),
@@ -406,13 +437,13 @@ pub fn read<P: DeserializeOwned>(path: &Path) -> Result<(RestartHeader, P), Rest
 /// Reads only the header (magic, version and header checksum are checked; the payload is not).
 pub fn read_header(path: &Path) -> Result<RestartHeader, RestartError> {
     let bytes = read_bytes(path)?;
-    decode_header(path, &bytes).map(|(h, _)| h)
+    decode_header(path, &bytes).map(|(h, _, _)| h)
 }
 
 /// Reads the header and verifies the payload checksum without decoding the payload.
 pub fn read_header_verified(path: &Path) -> Result<RestartHeader, RestartError> {
     let bytes = read_bytes(path)?;
-    let (header, mut r) = decode_header(path, &bytes)?;
+    let (header, _, mut r) = decode_header(path, &bytes)?;
     let plen = r.u64("payload length")?;
     checked(&mut r, plen, "payload")?;
     let extra = (bytes.len() - r.at) as u64;
@@ -429,7 +460,7 @@ pub fn read_header_verified(path: &Path) -> Result<RestartHeader, RestartError> 
 /// reads and that both checksums hold); the file is read once.
 pub fn file_version(path: &Path) -> Result<u32, RestartError> {
     let bytes = read_bytes(path)?;
-    let (_, mut r) = decode_header(path, &bytes)?;
+    let (_, _, mut r) = decode_header(path, &bytes)?;
     let plen = r.u64("payload length")?;
     checked(&mut r, plen, "payload")?;
     // decode_header has read and accepted the 4 version bytes after the magic.
