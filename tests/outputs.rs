@@ -106,6 +106,7 @@ fn snapshot(cycle: u64) -> Snapshot {
             normal: Vec3::new(0.0, 0.0, 1.0),
             velocity: Vec3::zeros(),
         }],
+        mech: None,
     }
 }
 

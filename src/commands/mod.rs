@@ -20,6 +20,7 @@
 pub mod bc;
 pub mod extra_files;
 pub mod force_means;
+pub mod mech_records;
 pub mod model_snapshot;
 pub mod refused;
 pub mod registry;
@@ -37,7 +38,7 @@ macro_rules! commands {
 
 commands!(
     cnfg, init, rrst, wrst, genb, genm, chng, zvel, runn, abnd, ebnd, mbnd, mblk, cblk, amat, afrc,
-    ehbk, skct, ebkr, cmbc, otpc, otsc, afdm, ahfdm;
+    ehbk, skct, ebkr, cmbc, otpc, otsc, afdm, ahfdm, hrtz, wear, plst;
     refused: WSNG, MBLKD, RUNSTATIC, RUNDYNAMIC, APIDCF, ACPM
 );
 
@@ -220,6 +221,9 @@ pub struct DeckState {
     pub afrc_pending: bool,
     /// The dialect EHBK was read in, if any EHBK was seen.
     pub dialect: Dialect,
+    /// Material pairs (larger index first) given a normal law by HRTZ or PLST, with the
+    /// command, so that a pair given both is reported.
+    pub normal_laws: Vec<(i64, i64, &'static str)>,
 }
 
 impl Default for DeckState {
@@ -242,6 +246,7 @@ impl Default for DeckState {
             materials_added: 0,
             afrc_pending: false,
             dialect: Dialect::Auto,
+            normal_laws: Vec::new(),
         }
     }
 }

@@ -5,7 +5,8 @@ use crate::engine::World;
 use crate::engine::body::Other;
 use crate::geom::Vec3;
 use crate::io::snapshot::{
-    BlockView, BodyKind, ContactPointView, ContactView, MasterView, PlaneView, Snapshot,
+    BlockView, BodyKind, ContactPointView, ContactView, MasterView, MechMeasures, PlaneView,
+    Snapshot,
 };
 
 /// Fills `s` from the world: blocks, contacts, masters, planes.
@@ -13,6 +14,20 @@ use crate::io::snapshot::{
 /// Per-point forces are the ones the engine's law applied (`ContactReport::point_forces`):
 /// spring and dashpot, the point's share of the shear, zero where the tension cut acted.
 pub fn snapshot_of(w: &World, origin: &[Vec3], s: &mut Snapshot) {
+    if w.mechanisms().any() {
+        let m = w.mech_state();
+        s.mech = Some(MechMeasures {
+            friction_work: m.friction_work,
+            plastic_work: m.plastic_work,
+            max_plastic_overlap: w.slots().iter().map(|s| s.mech.plastic).fold(0.0, f64::max),
+            max_surface_wear: m
+                .block_wear
+                .iter()
+                .chain(&m.plane_wear)
+                .copied()
+                .fold(0.0, f64::max),
+        });
+    }
     let init = &w.params().init;
     s.dt = w.dt();
     s.two_d = w.params().two_d;

@@ -756,4 +756,64 @@ mod tests {
             }
         }
     }
+
+    /// The per-point forces of a pair with mechanisms sum to its force bit for bit, as for the
+    /// table's law (HRTZ shares the pair's force by d_i/Σd; PLST per point).
+    #[test]
+    fn mech_point_forces_sum_to_the_pair_force() {
+        use crate::engine::mech::{Hertz, PairMech, Plastic, SlotMech, Wear};
+        let k = LawConstants {
+            dt: 1e-4,
+            aa3: 3e3,
+            aa4: 2e3,
+            power2: 1.5,
+        };
+        let (a, b) = (still(Vec3::z()), still(-Vec3::z()));
+        let mut bv = b;
+        bv.velocity = Vec3::new(0.3, -0.1, 0.02);
+        let mechs = [
+            PairMech {
+                hertz: Some(Hertz { radius: 0.1 }),
+                wear: Some(Wear {
+                    tan_phi_r: 0.2,
+                    w0: 1.0,
+                }),
+                plastic: None,
+            },
+            PairMech {
+                plastic: Some(Plastic { k_ratio: 3.0 }),
+                ..Default::default()
+            },
+        ];
+        for law in [LawKind::Bloks3d, LawKind::Linear] {
+            for mech in mechs {
+                let mi = MechInput {
+                    mech,
+                    e_star: 5e8,
+                    g_star: 2e8,
+                    r_star: 0.1,
+                    wear_work: 0.5,
+                };
+                let g = geom(&[-1e-3, -4e-3, 2e-3, -2.5e-3]);
+                let mut h = ShearHistory::default();
+                let mut st = SlotMech::default();
+                let f = mech_pair_force(law, &g, &a, &bv, &P, &mi, &k, &mut h, &mut st);
+                let pts = mech_point_forces(law, &g, &a, &bv, &P, &mi, &k, &h, &st);
+                let mut sum = Vec3::zeros();
+                for p in &pts {
+                    if p.normal > 0.0 {
+                        sum += p.on_a(&g.plane.normal);
+                    }
+                }
+                assert_eq!(sum, f.force_a, "{law:?} {mech:?}");
+                if mech.hertz.is_some() {
+                    // Eq.: Fn = (4/3)E*√R* d_max^(3/2), shared by d_i/Σd.
+                    let want = hertz_force(5e8, 0.1, 4e-3);
+                    assert!((f.normal_sum - want).abs() < 1e-9 * want);
+                } else {
+                    assert_eq!(st.plastic, 4e-3 * (1.0 - 1.0 / 3.0));
+                }
+            }
+        }
+    }
 }

@@ -29,6 +29,16 @@ pub const MASTERS_HEADER: [&str; 21] = [
     "cycle", "time", "master", "x", "y", "z", "vx", "vy", "vz", "wx", "wy", "wz", "fx", "fy", "fz",
     "mx", "my", "mz", "fx_mean", "fy_mean", "fz_mean",
 ];
+/// Header of `mechanisms.csv` (written only where the deck switches a model extension on:
+/// HRTZ, WEAR, PLST; docs/mechanisms.md).
+pub const MECH_HEADER: [&str; 6] = [
+    "cycle",
+    "time",
+    "friction_work",
+    "plastic_work",
+    "max_plastic_overlap",
+    "max_surface_wear",
+];
 /// Header of `blocks.csv` (tracked blocks: centroid position and velocity).
 pub const BLOCKS_HEADER: [&str; 9] = ["cycle", "time", "block", "x", "y", "z", "vx", "vy", "vz"];
 
@@ -291,6 +301,11 @@ pub struct Histories {
     masters: CsvHistory,
     blocks: Option<CsvHistory>,
     track: Vec<usize>,
+    /// `mechanisms.csv`, opened at the first row with mechanisms.
+    mech: Option<CsvHistory>,
+    /// The run folder, and the cycle a resumed run starts from.
+    out: PathBuf,
+    resumed_at: Option<u64>,
 }
 
 impl Histories {
@@ -306,6 +321,9 @@ impl Histories {
                 Some(CsvHistory::create(&out.join("blocks.csv"), &BLOCKS_HEADER)?)
             },
             track: track.to_vec(),
+            mech: None,
+            out: out.to_path_buf(),
+            resumed_at: None,
         })
     }
 
@@ -324,12 +342,36 @@ impl Histories {
                 )?)
             },
             track: track.to_vec(),
+            mech: None,
+            out: out.to_path_buf(),
+            resumed_at: Some(cycle),
         })
     }
 
     /// Appends the snapshot's rows to every file.
     pub fn record(&mut self, s: &Snapshot) -> io::Result<()> {
         self.history.append(&history_row(s))?;
+        if let Some(m) = &s.mech {
+            if self.mech.is_none() {
+                let path = self.out.join("mechanisms.csv");
+                self.mech = Some(match self.resumed_at {
+                    Some(c) if path.exists() => {
+                        CsvHistory::reopen_at_cycle(&path, &MECH_HEADER, c)?
+                    }
+                    _ => CsvHistory::create(&path, &MECH_HEADER)?,
+                });
+            }
+            if let Some(h) = &mut self.mech {
+                h.append(&[
+                    s.cycle.into(),
+                    s.time.into(),
+                    m.friction_work.into(),
+                    m.plastic_work.into(),
+                    m.max_plastic_overlap.into(),
+                    m.max_surface_wear.into(),
+                ])?;
+            }
+        }
         for r in master_rows(s) {
             self.masters.append(&r)?;
         }

@@ -238,6 +238,22 @@ pub struct Snapshot {
     pub masters: Vec<MasterView>,
     /// Live boundary planes.
     pub planes: Vec<PlaneView>,
+    /// State of the model extensions (HRTZ, WEAR, PLST), where the deck switched any on.
+    #[serde(default)]
+    pub mech: Option<MechMeasures>,
+}
+
+/// Measures of the model extensions (docs/mechanisms.md), the row of `mechanisms.csv`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct MechMeasures {
+    /// Total frictional work of the WEAR pairs since the start (J).
+    pub friction_work: f64,
+    /// Total plastic work of the PLST pairs since the start (J).
+    pub plastic_work: f64,
+    /// Largest plastic overlap δp of a pair slot now (m).
+    pub max_plastic_overlap: f64,
+    /// Largest wear work booked to one block or plane surface (J).
+    pub max_surface_wear: f64,
 }
 
 /// Global measures of a snapshot (the thermo row without the wall-clock rate).
@@ -269,6 +285,7 @@ impl Snapshot {
             contacts: Vec::new(),
             masters: Vec::new(),
             planes: Vec::new(),
+            mech: None,
         }
     }
 
@@ -518,6 +535,7 @@ pub(crate) mod fixture {
                 normal: Vec3::new(0.0, 0.0, 2.0),
                 velocity: Vec3::zeros(),
             }],
+            mech: None,
         }
     }
 }
