@@ -293,6 +293,21 @@ fn command() -> impl Strategy<Value = String> {
             v.len(),
             v.iter().map(|(b, c, f)| format!("{b} {c} {f}\n")).collect::<String>()
         )),
+        // The model extensions [b] (docs/mechanisms.md): n, then 'mat1 mat2 values' per line.
+        (
+            prop_oneof![Just(("HRTZ", 1)), Just(("WEAR", 2)), Just(("PLST", 1))],
+            proptest::collection::vec((int(0, 2), int(0, 2), reals(2), tail()), 0..4),
+        )
+            .prop_map(|((name, k), v)| format!(
+                "{name}\n{}\n{}",
+                v.len(),
+                v.iter()
+                    .map(|(a, b, r, t)| {
+                        let vals: Vec<&str> = r.split(' ').take(k).collect();
+                        format!("{a} {b} {}{t}\n", vals.join(" "))
+                    })
+                    .collect::<String>()
+            )),
     ]
 }
 

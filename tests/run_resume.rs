@@ -148,8 +148,8 @@ fn format_version_1_restart_loads() {
     let p = root().join("tests/data/restart-v1/dropq_0");
     let (h, payload): (_, bloks3d::commands::session::RestartPayload) =
         restart::read(&p).expect("version-1 restart loads");
-    // This build writes version 2 and still reads version 1.
-    assert_eq!(restart::FORMAT_VERSION, 2);
+    // This build writes version 3 and still reads version 1.
+    assert_eq!(restart::FORMAT_VERSION, 3);
     assert!(restart::READS_VERSIONS.contains(&1));
     let w = payload.world.expect("a world");
     assert_eq!(h.blocks, w.block_count());
@@ -305,16 +305,17 @@ fn resume_inside_a_print_interval_writes_the_same_force_means() {
     );
 }
 
-/// The frozen restart of this format version (`tests/data/restart-v2/frozen_40`: two cubes on a
-/// floor inside a RUNN, with pending AFDM and AHFDM requests and live contacts). Decoding it and
-/// encoding it again must give the file byte for byte: any change of the payload layout (a
-/// field added, moved or retyped anywhere in the world or the interpreter state) fails here,
-/// and then the format version must be raised, with a new fixture for the new version and the
-/// old one kept to test that it still reads.
+/// The frozen restart of this format version (`tests/data/restart-v3/frozen_40`: two cubes on a
+/// floor inside a RUNN, with pending AFDM and AHFDM requests, live contacts and the model
+/// extensions on: PLST and WEAR state on the cube–floor contacts). Decoding it and encoding it
+/// again must give the file byte for byte: any change of the payload layout (a field added,
+/// moved or retyped anywhere in the world or the interpreter state) fails here, and then the
+/// format version must be raised, with a new fixture for the new version and the old one kept
+/// to test that it still reads.
 #[test]
 fn frozen_restart_encodes_back_byte_for_byte() {
     use bloks3d::commands::session::RestartPayload;
-    let p = root().join("tests/data/restart-v2/frozen_40");
+    let p = root().join("tests/data/restart-v3/frozen_40");
     let bytes = std::fs::read(&p).expect("fixture");
     assert_eq!(
         restart::file_version(&p).expect("version"),
@@ -325,12 +326,74 @@ fn frozen_restart_encodes_back_byte_for_byte() {
     assert!(h.contacts > 0, "the fixture holds contacts");
     assert_eq!(payload.state.replace_loads.len(), 1);
     assert_eq!(payload.state.harmonic_loads.len(), 1);
+    let w = payload.world.as_ref().expect("a world");
+    assert!(w.mechanisms().any(), "the fixture has mechanisms");
+    assert!(w.mech_state().plastic_work > 0.0 && w.mech_state().friction_work > 0.0);
+    assert!(w.slots().iter().any(|s| s.mech.plastic > 0.0));
+    assert_eq!(h.state_hash, w.state_hash_hex());
     let again = restart::encode(&p, &h, &payload).expect("encode");
     assert!(
         again == bytes,
         "the restart payload encoding changed: raise restart::FORMAT_VERSION, keep reading the \
          old version, and freeze a new fixture"
     );
+}
+
+/// The frozen restart of format version 2 (before the model extensions) still reads: its world
+/// has no mechanisms, and its state hash is the one it was written with.
+#[test]
+fn format_version_2_restart_reads_without_mechanisms() {
+    use bloks3d::commands::session::RestartPayload;
+    let p = root().join("tests/data/restart-v2/frozen_40");
+    assert_eq!(restart::file_version(&p).expect("version"), 2);
+    assert!(restart::READS_VERSIONS.contains(&2));
+    let (h, payload): (_, RestartPayload) = restart::read(&p).expect("version 2 reads");
+    let w = payload.world.expect("a world");
+    assert!(!w.mechanisms().any());
+    assert_eq!(w.mech_state(), &bloks3d::engine::mech::MechState::default());
+    assert_eq!(h.state_hash, w.state_hash_hex());
+    assert_eq!(payload.state.replace_loads.len(), 1);
+}
+
+/// Resuming the frozen version-3 restart (mechanisms on) ends where an uninterrupted run of the
+/// same deck ends, bit for bit, including mechanisms.csv.
+#[test]
+fn frozen_v3_restart_with_mechanisms_resumes_bit_exactly() {
+    let tmp = tempfile::tempdir().unwrap();
+    let deck = root().join("tests/data/restart-v3/frozen.deck");
+    let straight = tmp.path().join("straight");
+    let (code, out, err) = run_cmd(&[
+        "run",
+        deck.to_str().unwrap(),
+        "--out",
+        straight.to_str().unwrap(),
+        "--quiet",
+        "--no-vtk",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let want = hash_of(&out);
+    let resumed = tmp.path().join("resumed");
+    std::fs::create_dir_all(&resumed).unwrap();
+    for f in ["history.csv", "masters.csv", "mechanisms.csv"] {
+        std::fs::copy(straight.join(f), resumed.join(f)).unwrap();
+    }
+    let fixture = root().join("tests/data/restart-v3/frozen_40");
+    let (code, out, err) = run_cmd(&[
+        "resume",
+        fixture.to_str().unwrap(),
+        "--deck",
+        deck.to_str().unwrap(),
+        "--out",
+        resumed.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(hash_of(&out), want);
+    for f in ["history.csv", "mechanisms.csv"] {
+        let a = std::fs::read_to_string(straight.join(f)).unwrap();
+        let b = std::fs::read_to_string(resumed.join(f)).unwrap();
+        assert_eq!(a, b, "{f}");
+    }
 }
 
 /// Resuming the frozen restart (its AFDM and AHFDM requests go back into the world) ends where
