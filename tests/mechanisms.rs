@@ -3,10 +3,10 @@
 
 use bloks3d::contact::{CommonPlane, ContactGeometry, ContactPoint, ContactPoints};
 use bloks3d::engine::law::{
-    LawConstants, MechInput, ShearHistory, SideMotion, hertz_force, mech_pair_force,
+    LawConstants, MechInput, ShearHistory, SideMotion, e_star, hertz_force, mech_pair_force,
     worn_tan_phi,
 };
-use bloks3d::engine::mech::{Hertz, PairMech, Plastic, SlotMech, Wear, e_star};
+use bloks3d::engine::mech::{Hertz, PairMech, Plastic, SlotMech, Wear};
 use bloks3d::engine::scenario::{PileSpec, dropped_pile};
 use bloks3d::engine::{
     BlockSpec, ContactSpec, InitParams, LawKind, MaterialSpec, PairProps, ScheduledLoad, World,
@@ -105,7 +105,7 @@ fn input(mech: PairMech, r_star: f64) -> MechInput {
     MechInput {
         mech,
         e_star: e_star(&m, &m),
-        g_star: bloks3d::engine::mech::g_star(&m, &m),
+        g_star: bloks3d::engine::law::g_star(&m, &m),
         r_star,
         wear_work: 0.0,
     }
@@ -363,11 +363,23 @@ fn plastic_hysteresis_loop_has_the_analytic_area() {
         area += 0.5 * (f_at + last.1) * (d_end - last.0);
         let fmax = f_peak.max(f_prev);
         let want = 0.5 * (fmax * fmax - f_prev * f_prev) * (1.0 / kn - 1.0 / ku);
-        eprintln!("PLST loop to {f_peak}: area {area:.6} J, theory {want:.6} J, booked {booked:.6}");
-        assert!((area - want).abs() <= 0.01 * want.max(1e-3), "{area} vs {want}");
-        assert!((booked - want).abs() <= 0.01 * want.max(1e-3), "{booked} vs {want}");
+        eprintln!(
+            "PLST loop to {f_peak}: area {area:.6} J, theory {want:.6} J, booked {booked:.6}"
+        );
+        assert!(
+            (area - want).abs() <= 0.01 * want.max(1e-3),
+            "{area} vs {want}"
+        );
+        assert!(
+            (booked - want).abs() <= 0.01 * want.max(1e-3),
+            "{booked} vs {want}"
+        );
         let perm = fmax / kn - fmax / ku;
-        assert!((st.plastic - perm).abs() < 1e-12, "{} vs {perm}", st.plastic);
+        assert!(
+            (st.plastic - perm).abs() < 1e-12,
+            "{} vs {perm}",
+            st.plastic
+        );
         f_prev = fmax;
     }
 }
@@ -475,8 +487,7 @@ fn mechanism_state_survives_a_round_trip_bit_exactly() {
         }
         let bytes = w.state_bytes();
         let (mut copy, _): (World, usize) =
-            bincode::serde::decode_from_slice(&bytes, bincode::config::standard())
-                .expect("decode");
+            bincode::serde::decode_from_slice(&bytes, bincode::config::standard()).expect("decode");
         copy.refresh_derived();
         assert_eq!(copy.state_hash_hex(), w.state_hash_hex());
         assert_eq!(copy.mechanisms(), w.mechanisms());

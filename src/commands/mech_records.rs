@@ -32,7 +32,10 @@ pub fn parse_records(r: &mut Reader<'_>, fields: &[&str]) -> PResult<Vec<PairRec
     for k in 0..n.value {
         r.rec_hint(
             format!("pair {} of {}", k + 1, n.value),
-            format!("each record is 'mat1 mat2 {}' on one line", fields.join(" ")),
+            format!(
+                "each record is 'mat1 mat2 {}' on one line",
+                fields.join(" ")
+            ),
         );
         let mat1 = r.int("mat1")?;
         let mat2 = r.int("mat2")?;
@@ -56,7 +59,10 @@ pub fn validate_records(cx: &mut Validate<'_>, recs: &[PairRecord]) -> bool {
     for r in recs {
         cx.material(&r.mat1, "mat1");
         cx.material(&r.mat2, "mat2");
-        let key = (r.mat1.value.max(r.mat2.value), r.mat1.value.min(r.mat2.value));
+        let key = (
+            r.mat1.value.max(r.mat2.value),
+            r.mat1.value.min(r.mat2.value),
+        );
         if seen.contains(&key) {
             let span = r.mat1.span.join(r.mat2.span);
             cx.warn(

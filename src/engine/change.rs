@@ -4,6 +4,7 @@
 
 use super::body::Other;
 use super::error::EngineError;
+use super::mech::{Hertz, MechState, MechTables, Plastic, Wear};
 #[cfg(any(test, feature = "testkit"))]
 use super::params::LawKind;
 use super::params::{
@@ -346,5 +347,107 @@ impl World {
         p.bcs = bcs;
         self.energy.reset();
         Ok(())
+    }
+}
+
+impl World {
+    /// Checks that (i, j) is a material pair of the world.
+    fn mech_pair(&self, cmd: &str, i: usize, j: usize) -> Result<(), EngineError> {
+        let n = self.model.materials.len();
+        if i >= n || j >= n {
+            return Err(EngineError::Setup(format!(
+                "{cmd}: material pair ({i}, {j}) does not exist ({n} materials)"
+            )));
+        }
+        Ok(())
+    }
+
+    /// HRTZ: the pair (i, j) follows Hertz's normal force and Mindlin's tangential stiffness
+    /// with R* = `radius` (0: half the smaller block's equivalent diameter). E* and G* come
+    /// from the materials' E and ν when the law runs.
+    pub fn set_hertz(&mut self, i: usize, j: usize, radius: f64) -> Result<(), EngineError> {
+        self.mech_pair("HRTZ", i, j)?;
+        if !(radius >= 0.0 && radius.is_finite()) {
+            return Err(EngineError::Setup(format!(
+                "HRTZ: radius must be ≥ 0 and finite, found {radius}"
+            )));
+        }
+        for m in [i, j] {
+            if let Some(p) = super::law::hertz_material_problem(&self.model.materials[m]) {
+                return Err(EngineError::Setup(format!("HRTZ: material {m}: {p}")));
+            }
+        }
+        if self
+            .model
+            .mech
+            .get(i, j)
+            .is_some_and(|m| m.plastic.is_some())
+        {
+            return Err(EngineError::Setup(format!(
+                "HRTZ: material pair ({i}, {j}) already has PLST; a pair takes one normal law"
+            )));
+        }
+        self.model
+            .mech
+            .update(i, j, |m| m.hertz = Some(Hertz { radius }));
+        self.energy.reset();
+        Ok(())
+    }
+
+    /// WEAR: the friction of pair (i, j) decays with the frictional work W of the two
+    /// surfaces, tan φ(W) = r + (tan φ₀ − r)·e^(−W/w0), tan φ₀ the pair table's.
+    pub fn set_wear(
+        &mut self,
+        i: usize,
+        j: usize,
+        tan_phi_r: f64,
+        w0: f64,
+    ) -> Result<(), EngineError> {
+        self.mech_pair("WEAR", i, j)?;
+        if !(tan_phi_r >= 0.0 && tan_phi_r.is_finite()) {
+            return Err(EngineError::Setup(format!(
+                "WEAR: tanphi_r must be ≥ 0 and finite, found {tan_phi_r}"
+            )));
+        }
+        if !(w0 > 0.0 && w0.is_finite()) {
+            return Err(EngineError::Setup(format!(
+                "WEAR: w0 must be positive and finite, found {w0}"
+            )));
+        }
+        self.model
+            .mech
+            .update(i, j, |m| m.wear = Some(Wear { tan_phi_r, w0 }));
+        Ok(())
+    }
+
+    /// PLST: the pair (i, j) follows Walton & Braun's law, loading stiffness kn, unloading and
+    /// reloading k_ratio·kn (k_ratio ≥ 1; 1 is elastic).
+    pub fn set_plastic(&mut self, i: usize, j: usize, k_ratio: f64) -> Result<(), EngineError> {
+        self.mech_pair("PLST", i, j)?;
+        if !(k_ratio >= 1.0 && k_ratio.is_finite()) {
+            return Err(EngineError::Setup(format!(
+                "PLST: k_ratio must be ≥ 1 and finite, found {k_ratio}"
+            )));
+        }
+        if self.model.mech.get(i, j).is_some_and(|m| m.hertz.is_some()) {
+            return Err(EngineError::Setup(format!(
+                "PLST: material pair ({i}, {j}) already has HRTZ; a pair takes one normal law"
+            )));
+        }
+        self.model
+            .mech
+            .update(i, j, |m| m.plastic = Some(Plastic { k_ratio }));
+        self.energy.reset();
+        Ok(())
+    }
+
+    /// The mechanism tables (HRTZ, WEAR, PLST per material pair).
+    pub fn mechanisms(&self) -> &MechTables {
+        &self.model.mech
+    }
+
+    /// The world state of the mechanisms: wear work per surface, work totals.
+    pub fn mech_state(&self) -> &MechState {
+        &self.mech
     }
 }

@@ -9,10 +9,10 @@ use super::bodies::Bodies;
 use super::body::{Block, Other};
 use super::detect::detect_blocks;
 use super::law::{
-    ContactLaw, LawConstants, MechInput, PairForce, PointForce, ShearHistory, SideMotion,
-    mech_pair_force, mech_point_forces,
+    ContactLaw, LawConstants, MechInput, PairForce, PointForce, ShearHistory, SideMotion, e_star,
+    g_star, mech_pair_force, mech_point_forces,
 };
-use super::mech::{MechState, PairMech, SlotMech, e_star, g_star};
+use super::mech::{MechState, PairMech, SlotMech};
 use super::par::for_each_mut;
 use super::params::{InitParams, Model, PairProps};
 use crate::contact::grid::CellGrid;

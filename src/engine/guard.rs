@@ -5,8 +5,8 @@
 use super::bodies::Bodies;
 use super::body::Other;
 use super::contacts::{Contacts, law_constants, mech_input};
-use super::law::mech_stored_energy;
 pub use super::error::EngineError;
+use super::law::mech_stored_energy;
 pub use super::params::GuardParams;
 use super::params::{LawKind, Model};
 use serde::{Deserialize, Serialize};

@@ -4,7 +4,7 @@
 //! runs, so later physics (other stiffness laws, breakage, wear) plugs in here.
 
 use super::mech::{PairMech, SlotMech, Wear};
-use super::params::{LawKind, PairProps};
+use super::params::{LawKind, Material, PairProps};
 use crate::contact::ContactGeometry;
 use crate::geom::Vec3;
 use serde::{Deserialize, Serialize};
@@ -436,6 +436,32 @@ impl PairLaw for MechLaw {
     }
 }
 
+/// E* of Hertz theory: 1/E* = (1 − ν₁²)/E₁ + (1 − ν₂²)/E₂ (Johnson 1985, Eq. 4.22).
+pub fn e_star(m1: &Material, m2: &Material) -> f64 {
+    1.0 / ((1.0 - m1.nu * m1.nu) / m1.e + (1.0 - m2.nu * m2.nu) / m2.e)
+}
+
+/// G* of Mindlin's tangential stiffness: 1/G* = (2 − ν₁)/G₁ + (2 − ν₂)/G₂, G = E/(2(1 + ν)).
+pub fn g_star(m1: &Material, m2: &Material) -> f64 {
+    let g = |m: &Material| m.e / (2.0 * (1.0 + m.nu));
+    1.0 / ((2.0 - m1.nu) / g(m1) + (2.0 - m2.nu) / g(m2))
+}
+
+/// Why a material cannot take part in a Hertz contact (it needs 0 < E < ∞ and −1 < ν ≤ 0.5),
+/// or `None`.
+pub fn hertz_material_problem(m: &Material) -> Option<String> {
+    if !(m.e > 0.0 && m.e.is_finite()) {
+        Some(format!("Young's modulus E must be positive, found {}", m.e))
+    } else if !(m.nu > -1.0 && m.nu <= 0.5) {
+        Some(format!(
+            "Poisson's ratio must be in (−1, 0.5], found {}",
+            m.nu
+        ))
+    } else {
+        None
+    }
+}
+
 /// Largest depth and Σd over the penetrating points.
 fn depths(geom: &ContactGeometry) -> (f64, f64) {
     let (mut dmax, mut dsum) = (0.0f64, 0.0);
@@ -479,7 +505,7 @@ fn mech_law(
 ) -> MechLaw {
     let (dmax, dsum) = depths(geom);
     let mut ks = props.ks;
-    let normal = if let Some(_h) = mi.mech.hertz {
+    let normal = if mi.mech.hertz.is_some() {
         if dmax > 0.0 {
             ks = mindlin_stiffness(mi.g_star, mi.r_star, dmax);
         }
@@ -759,6 +785,19 @@ mod tests {
 
     /// The per-point forces of a pair with mechanisms sum to its force bit for bit, as for the
     /// table's law (HRTZ shares the pair's force by d_i/Σd; PLST per point).
+    #[test]
+    fn e_star_and_g_star_of_equal_materials() {
+        // 1/E* = 2(1 − ν²)/E; 1/G* = 2(2 − ν)/G.
+        let m = Material {
+            e: 1e9,
+            nu: 0.25,
+            density: 1.0,
+        };
+        assert!((e_star(&m, &m) - 1e9 / (2.0 * (1.0 - 0.0625))).abs() < 1e-3);
+        let g = 1e9 / 2.5;
+        assert!((g_star(&m, &m) - g / (2.0 * 1.75)).abs() < 1e-3);
+    }
+
     #[test]
     fn mech_point_forces_sum_to_the_pair_force() {
         use crate::engine::mech::{Hertz, PairMech, Plastic, SlotMech, Wear};

@@ -12,8 +12,6 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::params::{Material, PairTable};
-
 /// HRTZ for one material pair: Hertz normal force and Mindlin tangential stiffness.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Hertz {
@@ -58,7 +56,7 @@ impl PairMech {
 }
 
 /// The mechanism table of the model: one [`PairMech`] per material pair, in the pair table's
-/// lower-triangle order ([`PairTable::index`]); pairs beyond its end have none (AMAT appends
+/// lower-triangle order (`params::PairTable::index`); pairs beyond its end have none (AMAT appends
 /// pairs at the end, so the indices of existing pairs never move).
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct MechTables {
@@ -82,35 +80,25 @@ impl MechTables {
         if !self.any {
             return None;
         }
-        self.pairs
-            .get(PairTable::index(i, j))
-            .filter(|m| !m.is_off())
+        self.pairs.get(pair_index(i, j)).filter(|m| !m.is_off())
     }
 
     /// Changes the mechanisms of pair (i, j) with `f`.
     pub(super) fn update(&mut self, i: usize, j: usize, f: impl FnOnce(&mut PairMech)) {
-        let idx = PairTable::index(i, j);
+        let idx = pair_index(i, j);
         if self.pairs.len() <= idx {
             self.pairs.resize(idx + 1, PairMech::default());
         }
         f(&mut self.pairs[idx]);
         self.any = self.pairs.iter().any(|m| !m.is_off());
     }
+}
 
-    /// Material pairs with a mechanism, as (i, j, mechanisms) with i ≥ j.
-    pub fn entries(&self) -> impl Iterator<Item = (usize, usize, &PairMech)> {
-        self.pairs
-            .iter()
-            .enumerate()
-            .filter(|(_, m)| !m.is_off())
-            .map(|(k, m)| {
-                let mut i = 0;
-                while (i + 1) * (i + 2) / 2 <= k {
-                    i += 1;
-                }
-                (i, k - i * (i + 1) / 2, m)
-            })
-    }
+/// Index of (i, j) in either order in the lower triangle (`params::PairTable::index`; this file
+/// imports nothing of the engine, so that every part may use it).
+fn pair_index(i: usize, j: usize) -> usize {
+    let (hi, lo) = if i >= j { (i, j) } else { (j, i) };
+    hi * (hi + 1) / 2 + lo
 }
 
 /// Per-pair state of the mechanisms (one per pair slot; reset when the slot loses its plane).
@@ -152,45 +140,9 @@ impl MechState {
     }
 }
 
-/// E* of Hertz theory: 1/E* = (1 − ν₁²)/E₁ + (1 − ν₂²)/E₂ (Johnson 1985, Eq. 4.22).
-pub fn e_star(m1: &Material, m2: &Material) -> f64 {
-    1.0 / ((1.0 - m1.nu * m1.nu) / m1.e + (1.0 - m2.nu * m2.nu) / m2.e)
-}
-
-/// G* of Mindlin's tangential stiffness: 1/G* = (2 − ν₁)/G₁ + (2 − ν₂)/G₂, G = E/(2(1 + ν)).
-pub fn g_star(m1: &Material, m2: &Material) -> f64 {
-    let g = |m: &Material| m.e / (2.0 * (1.0 + m.nu));
-    1.0 / ((2.0 - m1.nu) / g(m1) + (2.0 - m2.nu) / g(m2))
-}
-
-/// Why a material cannot take part in a Hertz contact (E > 0 finite, −1 < ν < 0.5 ... 0.5
-/// allowed), or `None`.
-pub fn hertz_material_problem(m: &Material) -> Option<String> {
-    if !(m.e > 0.0 && m.e.is_finite()) {
-        Some(format!("Young's modulus E must be positive, found {}", m.e))
-    } else if !(m.nu > -1.0 && m.nu <= 0.5) {
-        Some(format!("Poisson's ratio must be in (−1, 0.5], found {}", m.nu))
-    } else {
-        None
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn e_star_and_g_star_of_equal_materials() {
-        // 1/E* = 2(1 − ν²)/E; 1/G* = 2(2 − ν)/G.
-        let m = Material {
-            e: 1e9,
-            nu: 0.25,
-            density: 1.0,
-        };
-        assert!((e_star(&m, &m) - 1e9 / (2.0 * (1.0 - 0.0625))).abs() < 1e-3);
-        let g = 1e9 / 2.5;
-        assert!((g_star(&m, &m) - g / (2.0 * 1.75)).abs() < 1e-3);
-    }
 
     #[test]
     fn tables_are_off_until_a_pair_is_set() {
@@ -200,111 +152,6 @@ mod tests {
         assert!(t.any());
         assert_eq!(t.get(1, 0).map(|m| m.plastic.is_some()), Some(true));
         assert!(t.get(0, 0).is_none());
-        assert_eq!(t.entries().map(|(i, j, _)| (i, j)).collect::<Vec<_>>(), [(1, 0)]);
-    }
-}
-
-use super::error::EngineError;
-use super::world::World;
-
-impl World {
-    /// Checks that (i, j) is a material pair of the world.
-    fn mech_pair(&self, cmd: &str, i: usize, j: usize) -> Result<(), EngineError> {
-        let n = self.model.materials.len();
-        if i >= n || j >= n {
-            return Err(EngineError::Setup(format!(
-                "{cmd}: material pair ({i}, {j}) does not exist ({n} materials)"
-            )));
-        }
-        Ok(())
-    }
-
-    /// HRTZ: the pair (i, j) follows Hertz's normal force and Mindlin's tangential stiffness
-    /// with R* = `radius` (0: half the smaller block's equivalent diameter). E* and G* come
-    /// from the materials' E and ν when the law runs.
-    pub fn set_hertz(&mut self, i: usize, j: usize, radius: f64) -> Result<(), EngineError> {
-        self.mech_pair("HRTZ", i, j)?;
-        if !(radius >= 0.0 && radius.is_finite()) {
-            return Err(EngineError::Setup(format!(
-                "HRTZ: radius must be ≥ 0 and finite, found {radius}"
-            )));
-        }
-        for m in [i, j] {
-            if let Some(p) = hertz_material_problem(&self.model.materials[m]) {
-                return Err(EngineError::Setup(format!("HRTZ: material {m}: {p}")));
-            }
-        }
-        if self
-            .model
-            .mech
-            .get(i, j)
-            .is_some_and(|m| m.plastic.is_some())
-        {
-            return Err(EngineError::Setup(format!(
-                "HRTZ: material pair ({i}, {j}) already has PLST; a pair takes one normal law"
-            )));
-        }
-        self.model
-            .mech
-            .update(i, j, |m| m.hertz = Some(Hertz { radius }));
-        self.energy.reset();
-        Ok(())
-    }
-
-    /// WEAR: the friction of pair (i, j) decays with the frictional work W of the two
-    /// surfaces, tan φ(W) = r + (tan φ₀ − r)·e^(−W/w0), tan φ₀ the pair table's.
-    pub fn set_wear(
-        &mut self,
-        i: usize,
-        j: usize,
-        tan_phi_r: f64,
-        w0: f64,
-    ) -> Result<(), EngineError> {
-        self.mech_pair("WEAR", i, j)?;
-        if !(tan_phi_r >= 0.0 && tan_phi_r.is_finite()) {
-            return Err(EngineError::Setup(format!(
-                "WEAR: tanphi_r must be ≥ 0 and finite, found {tan_phi_r}"
-            )));
-        }
-        if !(w0 > 0.0 && w0.is_finite()) {
-            return Err(EngineError::Setup(format!(
-                "WEAR: w0 must be positive and finite, found {w0}"
-            )));
-        }
-        self.model
-            .mech
-            .update(i, j, |m| m.wear = Some(Wear { tan_phi_r, w0 }));
-        Ok(())
-    }
-
-    /// PLST: the pair (i, j) follows Walton & Braun's law, loading stiffness kn, unloading and
-    /// reloading k_ratio·kn (k_ratio ≥ 1; 1 is elastic).
-    pub fn set_plastic(&mut self, i: usize, j: usize, k_ratio: f64) -> Result<(), EngineError> {
-        self.mech_pair("PLST", i, j)?;
-        if !(k_ratio >= 1.0 && k_ratio.is_finite()) {
-            return Err(EngineError::Setup(format!(
-                "PLST: k_ratio must be ≥ 1 and finite, found {k_ratio}"
-            )));
-        }
-        if self.model.mech.get(i, j).is_some_and(|m| m.hertz.is_some()) {
-            return Err(EngineError::Setup(format!(
-                "PLST: material pair ({i}, {j}) already has HRTZ; a pair takes one normal law"
-            )));
-        }
-        self.model
-            .mech
-            .update(i, j, |m| m.plastic = Some(Plastic { k_ratio }));
-        self.energy.reset();
-        Ok(())
-    }
-
-    /// The mechanism tables (HRTZ, WEAR, PLST per material pair).
-    pub fn mechanisms(&self) -> &MechTables {
-        &self.model.mech
-    }
-
-    /// The world state of the mechanisms: wear work per surface, work totals.
-    pub fn mech_state(&self) -> &MechState {
-        &self.mech
+        assert_eq!(t.pairs.len(), 2);
     }
 }

@@ -164,9 +164,9 @@ impl World {
             self.timings.rebuilds += 1;
         }
         let t_ns_end = std::time::Instant::now();
-        let (t_det, t_law) = self
-            .contacts
-            .detect_and_force(&self.bodies, &self.model, &self.mech, c == 0);
+        let (t_det, t_law) =
+            self.contacts
+                .detect_and_force(&self.bodies, &self.model, &self.mech, c == 0);
         self.timings.detection += t_det;
         self.timings.forces += t_law;
         let t_df = t_ns_end.elapsed();

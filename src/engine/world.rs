@@ -13,9 +13,9 @@ use super::error::EngineError;
 use super::guard::EnergyLedger;
 use super::integrate::refresh_corners;
 use super::master::Master;
-use super::mech::{MechState, MechTables, SlotMech};
 #[cfg(any(test, feature = "testkit"))]
 use super::master::MasterControl;
+use super::mech::{MechState, MechTables, SlotMech};
 use super::params::{
     Constants, ContactSpec, InitParams, LawKind, Material, MaterialSpec, Model, PairProps,
     PairTable, Params,
