@@ -276,20 +276,62 @@ impl Fitter<'_> {
             runs.push((u.clone(), preds[k * g..(k + 1) * g].to_vec()));
         }
         // Refinement: a real run at the surrogate's optimum joins the surrogate, until the
-        // optimum stops moving.
+        // optimum stops moving. With two parameters the thin-plate spline between grid points
+        // a decade apart is coarse, so each round also runs the optimum's four neighbours at a
+        // spacing that halves from round to round (a pattern search with real runs).
         let mut surrogate_error: f64 = 0.0;
         let mut best_u = vec![0.5; dim];
+        let mut h: Vec<f64> = if dim == 2 {
+            vec![
+                0.5 / (GRID_2D[0] - 1) as f64,
+                0.5 / (GRID_2D[1] - 1) as f64,
+            ]
+        } else {
+            vec![0.0]
+        };
         for round in 0..=REFINE {
             let sur = Self::surrogates(&runs, g).ok_or_else(|| {
                 anyhow::anyhow!("{}: too few distinct runs for a surrogate", c.name())
             })?;
             let pv = Self::pred_var(&runs, g);
             let (u, _) = fit::minimise(dim, &objective(self.targets, &sur, &pv, &all));
-            let have = runs.iter().find(|(x, _)| x == &u).map(|r| r.1.clone());
-            let p = match have {
-                Some(p) => p,
-                None => self.run_at(c, &params, &u, &all)?,
-            };
+            let mut new_points = vec![u.clone()];
+            if dim == 2 {
+                for k in 0..2 {
+                    for sgn in [-1.0, 1.0] {
+                        let mut v = u.clone();
+                        v[k] = (v[k] + sgn * h[k]).clamp(0.0, 1.0);
+                        new_points.push(v);
+                    }
+                }
+                for x in &mut h {
+                    *x *= 0.5;
+                }
+            }
+            new_points.retain(|v| !runs.iter().any(|(x, _)| x == v));
+            new_points.dedup();
+            if !new_points.is_empty() {
+                let vals: Vec<Vec<f64>> =
+                    new_points.iter().map(|v| Self::values(&params, v)).collect();
+                let reqs: Vec<Request> = vals
+                    .iter()
+                    .flat_map(|v| {
+                        (0..g).map(move |i| Request {
+                            condition: i,
+                            candidate: Some((c, v.clone())),
+                        })
+                    })
+                    .collect();
+                let preds = self.model.predict(&reqs)?;
+                for (k, v) in new_points.into_iter().enumerate() {
+                    runs.push((v, preds[k * g..(k + 1) * g].to_vec()));
+                }
+            }
+            let p = runs
+                .iter()
+                .find(|(x, _)| x == &u)
+                .map(|r| r.1.clone())
+                .unwrap_or_default();
             surrogate_error = (0..g)
                 .map(|i| (p[i].mean - sur[i].eval(&u)).abs())
                 .fold(0.0, f64::max);
@@ -298,11 +340,8 @@ impl Fitter<'_> {
                 .zip(&best_u)
                 .map(|(a, b)| (a - b).abs())
                 .fold(0.0, f64::max);
-            best_u = u.clone();
-            if !runs.iter().any(|(x, _)| x == &u) {
-                runs.push((u, p));
-            }
-            if round > 0 && moved < 1e-3 {
+            best_u = u;
+            if round >= dim && moved < 1e-3 {
                 break;
             }
         }
