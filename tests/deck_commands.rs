@@ -1141,3 +1141,92 @@ fn extension_bcs_malformed() {
     let h = err_at(&d, Dialect::Auto, line_of(&d, bc), bc.len(), "MBLK", "FILE");
     eprintln!("{h}");
 }
+
+/// The model extensions [b] (docs/mechanisms.md): `n`, then `mat1 mat2 values` per line; the
+/// records read back typed, `fmt` writes them back, and each bad value is an error naming the
+/// line, column, command and field.
+#[test]
+fn mechanism_commands_valid_and_malformed() {
+    use bloks3d::commands::{hrtz, plst, wear};
+    let deck = |cmd: &str| format!("2\n{INIT2}{cmd}");
+    let c = ok(&deck("HRTZ\n2\n0 0 0.02\n1 0 0 // auto\n"));
+    let n = c.listing.stages[0].commands[1]
+        .get::<hrtz::Hrtz>()
+        .expect("HRTZ");
+    assert_eq!(n.records.len(), 2);
+    assert_eq!((n.records[0].mat1.value, n.records[0].v(0)), (0, 0.02));
+    let c = ok(&deck("WEAR\n1\n1 1 0.3 0.05\n"));
+    let n = c.listing.stages[0].commands[1]
+        .get::<wear::Wear>()
+        .expect("WEAR");
+    assert_eq!((n.records[0].v(0), n.records[0].v(1)), (0.3, 0.05));
+    let c = ok(&deck("PLST\n1\n0 1 2.5\n"));
+    let n = c.listing.stages[0].commands[1]
+        .get::<plst::Plst>()
+        .expect("PLST");
+    assert_eq!(n.records[0].v(0), 2.5);
+    let text = registry::fmt_listing(&c.listing);
+    assert!(
+        text.contains("PLST\n") && text.contains("\n0 1 2.5\n"),
+        "{text}"
+    );
+    // Errors: file:line:column, command, field.
+    err_at(
+        &deck("HRTZ\n1\n0 0 -1\n"),
+        Dialect::Auto,
+        18,
+        5,
+        "HRTZ",
+        "radius",
+    );
+    err_at(
+        &deck("HRTZ\n1\n0 2 0\n"),
+        Dialect::Auto,
+        18,
+        3,
+        "HRTZ",
+        "mat2",
+    );
+    err_at(
+        &deck("WEAR\n1\n0 0 -0.1 1\n"),
+        Dialect::Auto,
+        18,
+        5,
+        "WEAR",
+        "tanphi_r",
+    );
+    err_at(
+        &deck("WEAR\n1\n0 0 0.3 0\n"),
+        Dialect::Auto,
+        18,
+        9,
+        "WEAR",
+        "w0",
+    );
+    err_at(
+        &deck("PLST\n1\n0 0 0.5\n"),
+        Dialect::Auto,
+        18,
+        5,
+        "PLST",
+        "k_ratio",
+    );
+    err_at(
+        &deck("PLST\n1\n0 0 nan\n"),
+        Dialect::Auto,
+        18,
+        5,
+        "PLST",
+        "k_ratio",
+    );
+    err_at(
+        &deck("PLST\n1\n0 0\n"),
+        Dialect::Auto,
+        18,
+        3,
+        "PLST",
+        "k_ratio",
+    );
+    let two = format!("3\n{INIT2}HRTZ\n1\n0 1 0\nPLST\n1\n1 0 2\n");
+    err_at(&two, Dialect::Auto, 21, 1, "PLST", "mat1 mat2");
+}
