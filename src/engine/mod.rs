@@ -11,7 +11,9 @@
 //!   `add_master_from_blocks` with their BCs (GENM; `set_master_bcs` for MBLK/CMBC,
 //!   master_bc.rs), `delete_block`, `add_materials` (AMAT), `set_skipped_materials` (SKCT),
 //!   `schedule_load` (AFRC), `set_constant_force` (AFDM/AHFDM), `set_model_choices` (CNFG),
-//!   `set_law` (the linear option).
+//!   `set_law` (the linear option); the model extensions `set_hertz` (HRTZ), `set_wear` (WEAR),
+//!   `set_plastic` (PLST), off unless set (mech.rs, law.rs `mech_pair_force`,
+//!   docs/mechanisms.md).
 //! - **Running**: `begin_run()` at each RUNN (c = 0: first-step halving unless
 //!   `mark_restarted()` was called for RRST), then [`World::step`] (step.rs) or
 //!   [`World::run`]`(n, observer)`; errors are [`EngineError`] (guards name cycle, blocks, cause).
