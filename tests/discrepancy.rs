@@ -225,8 +225,8 @@ fn hidden_effects_are_named_and_recovered_and_the_null_case_is_clean() {
         let p = v["parameter"]["value"].as_f64();
         let gain = v["gain"].as_f64().unwrap_or(0.0);
         eprintln!(
-            "case {}: cause {got}, parameter {p:?}, gain {gain:.3}",
-            c.name
+            "case {}: cause {got}, parameters {}, gain {gain:.3}, ranking {}",
+            c.name, v["parameters"], v["ranking"]
         );
         if got != c.cause {
             failures.push(format!(

@@ -282,10 +282,7 @@ impl Fitter<'_> {
         let mut surrogate_error: f64 = 0.0;
         let mut best_u = vec![0.5; dim];
         let mut h: Vec<f64> = if dim == 2 {
-            vec![
-                0.5 / (GRID_2D[0] - 1) as f64,
-                0.5 / (GRID_2D[1] - 1) as f64,
-            ]
+            vec![0.5 / (GRID_2D[0] - 1) as f64, 0.5 / (GRID_2D[1] - 1) as f64]
         } else {
             vec![0.0]
         };
@@ -311,8 +308,10 @@ impl Fitter<'_> {
             new_points.retain(|v| !runs.iter().any(|(x, _)| x == v));
             new_points.dedup();
             if !new_points.is_empty() {
-                let vals: Vec<Vec<f64>> =
-                    new_points.iter().map(|v| Self::values(&params, v)).collect();
+                let vals: Vec<Vec<f64>> = new_points
+                    .iter()
+                    .map(|v| Self::values(&params, v))
+                    .collect();
                 let reqs: Vec<Request> = vals
                     .iter()
                     .flat_map(|v| {
@@ -376,37 +375,44 @@ impl Fitter<'_> {
                 if dim == 1 {
                     obj(&[t])
                 } else {
+                    // Profile: the objective minimised over the other parameter.
                     let other = 1 - k;
-                    (0..=40)
-                        .map(|j| {
-                            let mut u = vec![0.0; 2];
-                            u[k] = t;
-                            u[other] = j as f64 / 40.0;
-                            obj(&u)
-                        })
-                        .fold(f64::INFINITY, f64::min)
+                    fit::minimise(1, &|w: &[f64]| {
+                        let mut u = vec![0.0; 2];
+                        u[k] = t;
+                        u[other] = w[0];
+                        obj(&u)
+                    })
+                    .1
                 }
             };
-            let n = 400;
+            // Walk out in steps of 1/400 of the axis, then bisect the crossing.
             let at = best_u[k];
-            let (mut lo, mut hi) = (at, at);
-            let step = 1.0 / n as f64;
-            let mut t = at;
-            while t > 0.0 {
-                t = (t - step).max(0.0);
-                if profile(t) > thresh {
-                    break;
+            let edge = |dir: f64| -> f64 {
+                let step = 1.0 / 400.0;
+                let (mut inside, mut t) = (at, at);
+                loop {
+                    let next = (t + dir * step).clamp(0.0, 1.0);
+                    if next == t {
+                        return t;
+                    }
+                    if profile(next) > thresh {
+                        let (mut a, mut b) = (inside, next);
+                        for _ in 0..30 {
+                            let m = 0.5 * (a + b);
+                            if profile(m) > thresh {
+                                b = m;
+                            } else {
+                                a = m;
+                            }
+                        }
+                        return a;
+                    }
+                    inside = next;
+                    t = next;
                 }
-                lo = t;
-            }
-            let mut t = at;
-            while t < 1.0 {
-                t = (t + step).min(1.0);
-                if profile(t) > thresh {
-                    break;
-                }
-                hi = t;
-            }
+            };
+            let (lo, hi) = (edge(-1.0), edge(1.0));
             parameters.push(ParamValue {
                 name: p.name.to_string(),
                 value: p.axis.at(at),
