@@ -142,8 +142,8 @@ pub fn targets(study: &Study) -> Vec<Target> {
         .collect()
 }
 
-/// The search plan of a candidate: grid sizes per axis and refinement rounds.
-const GRID_1D: usize = 7;
+/// The search plan of a candidate: the two-parameter grid and the refinement rounds (the
+/// one-parameter grid is the study's `grid`).
 const GRID_2D: [usize; 2] = [6, 4];
 const REFINE: usize = 3;
 
@@ -152,6 +152,7 @@ struct Fitter<'a> {
     targets: &'a [Target],
     base: &'a [Prediction],
     g: usize,
+    grid_1d: usize,
 }
 
 /// The fit's objective on the surrogates: the weighted sum of squares over `rows`.
@@ -245,8 +246,8 @@ impl Fitter<'_> {
         let dim = params.len();
         let mut runs: Runs = Vec::new();
         let grid: Vec<Vec<f64>> = if dim == 1 {
-            (0..GRID_1D)
-                .map(|i| vec![i as f64 / (GRID_1D - 1) as f64])
+            (0..self.grid_1d)
+                .map(|i| vec![i as f64 / (self.grid_1d - 1) as f64])
                 .collect()
         } else {
             let mut v = Vec::new();
@@ -551,6 +552,7 @@ pub fn analyse(study: &Study, facts: &DeckFacts, model: &mut dyn Model) -> anyho
             targets: &targets,
             base: &base,
             g,
+            grid_1d: study.grid,
         };
         ranking.push(f.candidate(c, params, &folds, known)?);
     }

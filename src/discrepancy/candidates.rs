@@ -53,9 +53,10 @@ pub struct Param {
 pub struct DeckFacts {
     /// Number of materials.
     pub nmat: usize,
-    /// The largest friction coefficient of the contact table (the stone–stone one, as a rule).
+    /// The largest friction coefficient anywhere in the deck's contact tables (INIT, AMAT, CHNG
+    /// CONTACTPROP: the stone–stone one, as a rule).
     pub tan_phi_ref: f64,
-    /// The largest normal stiffness of the contact table.
+    /// The largest normal stiffness anywhere in the deck's contact tables.
     pub kn_ref: f64,
     /// BSIZAV, the average block size (m).
     pub bsizav: f64,
@@ -275,12 +276,8 @@ impl Parsed {
                         first = Some((si, ci));
                         facts = Some(DeckFacts {
                             nmat: init.materials.len(),
-                            tan_phi_ref: init
-                                .contacts
-                                .iter()
-                                .map(|c| c.tan_phi.value)
-                                .fold(0.0, f64::max),
-                            kn_ref: init.contacts.iter().map(|c| c.kn.value).fold(0.0, f64::max),
+                            tan_phi_ref: 0.0,
+                            kn_ref: 0.0,
                             bsizav: init.bsizav.value,
                             bsizmn: init.bsizmn.value,
                         });
@@ -323,9 +320,15 @@ impl Parsed {
             .job_count
             .as_ref()
             .ok_or_else(|| anyhow!("{name}: the stage with INIT has no job count"))?;
-        let facts = facts.ok_or_else(|| anyhow!("{name}: the deck has no INIT"))?;
+        let mut facts = facts.ok_or_else(|| anyhow!("{name}: the deck has no INIT"))?;
+        // The references are the largest values anywhere in the deck: a shear-box deck compacts
+        // frictionless and switches friction on later with CHNG CONTACTPROP.
+        facts.tan_phi_ref = tables.iter().map(|t| t.2.0).fold(0.0, f64::max);
+        facts.kn_ref = tables.iter().map(|t| t.0.0).fold(0.0, f64::max);
         if facts.tan_phi_ref <= 0.0 || facts.kn_ref <= 0.0 {
-            bail!("{name}: INIT's contact table has no positive kn and tan phi to scale");
+            bail!(
+                "{name}: the deck's contact tables (INIT, AMAT, CHNG CONTACTPROP) have no positive kn and tan phi to scale"
+            );
         }
         Ok(Parsed {
             tables,

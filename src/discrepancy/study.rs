@@ -21,6 +21,7 @@ struct StudyFile {
     threads: Option<Spanned<i64>>,
     library: Option<Spanned<String>>,
     bounds: Option<indexmap::IndexMap<String, Spanned<Vec<f64>>>>,
+    grid: Option<Spanned<i64>>,
 }
 
 /// One measured condition: the values of the condition variables (as written, so they go into
@@ -82,6 +83,8 @@ pub struct Study {
     pub library: Option<PathBuf>,
     /// Bounds given for a candidate's first parameter.
     pub bounds: Vec<(Candidate, f64, f64)>,
+    /// Points of the first search grid of a one-parameter candidate.
+    pub grid: usize,
 }
 
 impl Study {
@@ -242,6 +245,15 @@ impl Study {
                 ),
             }
         }
+        let grid = match &sf.grid {
+            None => 7,
+            Some(g) if (3..=50).contains(g.get_ref()) => *g.get_ref() as usize,
+            Some(g) => bail!(
+                "{}: grid: expected an integer from 3 to 50, found {}",
+                at(g.span()),
+                g.get_ref()
+            ),
+        };
         Ok(Study {
             file: file.to_path_buf(),
             deck,
@@ -256,6 +268,7 @@ impl Study {
             threads,
             library,
             bounds,
+            grid,
         })
     }
 }

@@ -67,6 +67,7 @@ fn study(values: impl Fn(f64) -> f64, sd: f64) -> Study {
         threads: 1,
         library: None,
         bounds: Vec::new(),
+        grid: 7,
     }
 }
 
