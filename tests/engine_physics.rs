@@ -519,6 +519,7 @@ fn driven_master_pushes_a_block() {
         bloks3d::engine::MasterControl {
             translation: [Some(0.1), Some(0.0), Some(0.0)],
             rotation: Some(Vec3::zeros()),
+            no_spin: None,
         },
     );
     w.begin_run();

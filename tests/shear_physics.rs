@@ -56,6 +56,7 @@ fn driven(v: Vec3, w: Vec3) -> MasterControl {
     MasterControl {
         translation: [Some(v.x), Some(v.y), Some(v.z)],
         rotation: Some(w),
+        no_spin: None,
     }
 }
 
@@ -92,6 +93,7 @@ fn driven_ratio(ctdgrt: f64, v: f64) -> (f64, f64) {
         MasterControl {
             translation: [Some(v), Some(0.0), None],
             rotation: Some(Vec3::zeros()),
+            no_spin: None,
         },
     );
     w.begin_run();
@@ -373,4 +375,70 @@ fn stuck_pair_twisted_about_its_normal_keeps_the_shear_force_fixed_in_space() {
         "Fs0 {fs0:?} → {fs1:?}"
     );
     assert!(((fn1 - fn0) / fn0).abs() < 1e-3, "Fns {fn0} → {fn1}");
+}
+
+/// A plate (1 × 0.8 × 0.1 m, a master) set 1 mm above one cube with its centre of mass 0.2 m
+/// beyond the cube's edge (and 5 cm off in y, so the moments are not symmetric). With the tilt
+/// BC (bctype 14, direction z) it turns under its moments about horizontal axes: it tips over
+/// the edge towards +x (the weight's moment about the edge, M_y > 0, Euler's I·ω̇ = M, so
+/// ω_y > 0), and never spins about z (ω_z = 0 exactly, while friction acts at the contact).
+/// Without the BC (the original's master without a whole-body BC, facts §4.4) it stays level.
+#[test]
+fn a_plate_with_the_tilt_bc_tips_about_horizontal_axes_only() {
+    use bloks3d::engine::bc::MasterBc;
+    let tilt_of = |with_bc: bool| {
+        let mut w = world(
+            Vec3::new(0.0, 0.0, -G),
+            0.2,
+            1,
+            &[ContactSpec::new(1e8, 5e7, 0.5)],
+            20,
+        );
+        let c = 20.0;
+        w.add_plane(0, Vec3::new(c, c, c), Vec3::z(), vec![])
+            .expect("plane");
+        let p = w.pairs().props[0];
+        let d = RHO * G / (4.0 * (p.kn + p.k1));
+        add(
+            &mut w,
+            cuboid(1.0, 1.0, 1.0),
+            Vec3::new(c, c, c + 0.5 - d),
+            0,
+            false,
+        );
+        // Plate x from c + 0.2 to c + 1.2: its left 0.3 m rests on the cube.
+        let plate = add(
+            &mut w,
+            cuboid(1.0, 0.8, 0.1),
+            Vec3::new(c + 0.7, c + 0.05, c + 1.0 + 0.05 + 1e-3),
+            0,
+            false,
+        );
+        let m = w.add_master_of_blocks(vec![plate], 0).expect("master");
+        if with_bc {
+            let bc = MasterBc::tilt(0, -1, Vec3::new(0.0, 0.0, 2.0)).expect("tilt BC");
+            w.set_master_bcs(m, vec![bc]).expect("BCs");
+        }
+        w.begin_run();
+        let q0 = w.masters()[m].orientation;
+        let mut max_wz: f64 = 0.0;
+        let mut max_wy: f64 = 0.0;
+        w.run((0.3 / w.dt()) as u64, |w| {
+            let ms = &w.masters()[m];
+            max_wz = max_wz.max(ms.angular_velocity.z.abs());
+            max_wy = max_wy.max(ms.angular_velocity.y);
+            true
+        })
+        .expect("run");
+        let ms = &w.masters()[m];
+        let axis_z = ms.orientation * (q0.inverse() * Vec3::z());
+        (axis_z.z.acos(), max_wy, max_wz)
+    };
+    let (tilt, wy, wz) = tilt_of(true);
+    eprintln!("tilt BC: plate tilted {tilt:.4} rad, max ω_y {wy:.4}, max |ω_z| {wz:e}");
+    assert!(tilt > 0.1, "the plate tips: {tilt} rad");
+    assert!(wy > 0.0);
+    assert_eq!(wz, 0.0, "no spin about z");
+    let (tilt, _, _) = tilt_of(false);
+    assert!(tilt < 1e-12, "without the BC the plate stays level: {tilt}");
 }

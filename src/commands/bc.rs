@@ -74,6 +74,9 @@ pub enum ExtBc {
         /// The file name as written.
         file: Spanned<String>,
     },
+    /// bctype 14: `14 0 -1 dx dy dz` and nothing more: the master turns freely about the axes
+    /// perpendicular to d (a plate that may tilt). `value` holds 0 (not written).
+    Tilt,
 }
 
 impl MasterBc {
@@ -83,6 +86,22 @@ impl MasterBc {
         let ftype = r.int("ftype")?;
         let node = r.int("node")?;
         let dir = r.vec3(["dx", "dy", "dz"])?;
+        if bctype.value == 14 {
+            let value = Spanned {
+                value: 0.0,
+                span: dir[2].span,
+            };
+            return Ok(MasterBc {
+                bctype,
+                ftype,
+                node,
+                dir,
+                value,
+                speed: None,
+                duration: None,
+                ext: Some(ExtBc::Tilt),
+            });
+        }
         let ext_name = match (bctype.value, ftype.value) {
             (10 | 13, 1) => Some("stress"),
             (10 | 13, _) => Some("force"),
@@ -167,7 +186,8 @@ impl MasterBc {
                  (docs/loading.md): '10 ftype node dx dy dz target gain vmax [area if ftype 1]', \
                  '11 ftype node dx dy dz amplitude frequency rest duration', \
                  '12 ftype node dx dy dz scale FILE', \
-                 '13 ftype node dx dy dz target vmax [area if ftype 1]'",
+                 '13 ftype node dx dy dz target vmax [area if ftype 1]', \
+                 '14 0 -1 dx dy dz' (tilt)",
             );
             out.push(Self::parse(r, rule)?);
             if k + 1 < n.value {
@@ -181,7 +201,7 @@ impl MasterBc {
     pub fn fmt_list(list: &[Self], w: &mut DeckWriter) {
         w.comment("nbc, then per BC: bctype ftype node dx dy dz value [speed] [duration]");
         if list.iter().any(|b| b.ext.is_some()) {
-            w.comment("extensions: 10: target gain vmax [area]; 11: amplitude frequency rest duration; 12: scale FILE; 13: target vmax [area]");
+            w.comment("extensions: 10: target gain vmax [area]; 11: amplitude frequency rest duration; 12: scale FILE; 13: target vmax [area]; 14: tilt (no value)");
         }
         if list.is_empty() {
             w.line("0");
@@ -190,15 +210,18 @@ impl MasterBc {
         w.line(list.len().to_string());
         for b in list {
             let mut s = format!(
-                "{} {} {} {} {} {} {}",
+                "{} {} {} {} {} {}",
                 b.bctype.value,
                 b.ftype.value,
                 b.node.value,
                 fmt_real(b.dir[0].value),
                 fmt_real(b.dir[1].value),
                 fmt_real(b.dir[2].value),
-                fmt_real(b.value.value)
             );
+            if b.ext != Some(ExtBc::Tilt) {
+                s.push(' ');
+                s.push_str(&fmt_real(b.value.value));
+            }
             for x in [&b.speed, &b.duration].into_iter().flatten() {
                 s.push(' ');
                 s.push_str(&fmt_real(x.value));
@@ -234,6 +257,7 @@ impl MasterBc {
                     s.push(' ');
                     s.push_str(&file.value);
                 }
+                Some(ExtBc::Tilt) => {}
             }
             w.line(s);
         }
@@ -241,12 +265,12 @@ impl MasterBc {
 
     /// Checks codes and directions. `rigid`: the master is rigid (node must be −1, 0, 1 or 2).
     pub fn validate(&self, cx: &mut Validate<'_>, rigid: Option<bool>) {
-        if !(0..=2).contains(&self.bctype.value) && !(10..=13).contains(&self.bctype.value) {
+        if !(0..=2).contains(&self.bctype.value) && !(10..=14).contains(&self.bctype.value) {
             cx.error(
                 self.bctype.span,
                 "bctype",
                 format!(
-                    "must be 0 (rotation), 1 (translation) or 2 (force), or a bloks3d extension 10 (servo), 11 (pulse train), 12 (table) or 13 (pressure), found {}",
+                    "must be 0 (rotation), 1 (translation) or 2 (force), or a bloks3d extension 10 (servo), 11 (pulse train), 12 (table), 13 (pressure) or 14 (tilt), found {}",
                     self.bctype.value
                 ),
             );
@@ -255,6 +279,7 @@ impl MasterBc {
             let codes = match self.bctype.value {
                 10 | 13 => "0 (target force) or 1 (target stress)",
                 11 | 12 => "0 (force) or 1 (displacement)",
+                14 => "0",
                 _ => "0 (constant rate) or 1 (sine)",
             };
             cx.error(
@@ -333,6 +358,28 @@ impl MasterBc {
                 cx.positive(duration, "duration");
             }
             Some(ExtBc::Table { .. }) => {}
+            Some(ExtBc::Tilt) => {
+                if self.ftype.value != 0 {
+                    cx.error(
+                        self.ftype.span,
+                        "ftype",
+                        format!(
+                            "a tilt BC (bctype 14) is '14 0 -1 dx dy dz': ftype must be 0, found {}",
+                            self.ftype.value
+                        ),
+                    );
+                }
+                if self.node.value != -1 {
+                    cx.error(
+                        self.node.span,
+                        "node",
+                        format!(
+                            "a tilt BC (bctype 14) frees the whole body's rotation: node must be -1, found {}",
+                            self.node.value
+                        ),
+                    );
+                }
+            }
         }
     }
 }
@@ -457,6 +504,7 @@ impl MasterBc {
         let mut values = vec![self.value.value];
         let mut points = None;
         match ext {
+            ExtBc::Tilt => values.clear(),
             ExtBc::Servo { gain, vmax, area } => {
                 values.extend([gain.value, vmax.value]);
                 values.extend(area.as_ref().map(|a| a.value));

@@ -130,6 +130,7 @@ impl RunSettings {
         let mut o = OutputOptions {
             vtk: self.vtk,
             track: self.track.clone(),
+            shear_held: self.shear.map(|b| b.held),
             ..Default::default()
         };
         if self.legacy {

@@ -93,6 +93,12 @@ pub enum BcLaw {
         /// Whether the target has been reached (then the DOF is force-controlled for good).
         holding: bool,
     },
+    /// Extension bctype 14: the master turns freely under its moments about every axis
+    /// perpendicular to the direction d (a loading plate that may tilt: d = (0, 0, 1) frees
+    /// the rotations about x and y and keeps the spin about z at zero). Without it a master
+    /// with no whole-body BC never turns (facts §4.4). Ignored under a whole-body motion BC.
+    /// Appended after `Pressure`: the bincode tags of the older variants stay as they were.
+    Tilt,
 }
 
 /// One master BC with its running state. Serialisable: a restart resumes it bit-exactly.
@@ -332,6 +338,31 @@ impl MasterBc {
         })
     }
 
+    /// Extension bctype 14: free rotation about the axes perpendicular to `direction` (see
+    /// [`BcLaw::Tilt`]); `ftype` 0 and `node` −1 (it acts on the whole body's rotation).
+    pub fn tilt(ftype: i64, node: i64, direction: Vec3) -> Result<MasterBc, EngineError> {
+        if ftype != 0 || node != -1 {
+            return Err(EngineError::Setup(format!(
+                "tilt BC (bctype 14) is '14 0 -1 dx dy dz' (ftype 0, node -1), found ftype {ftype}, node {node}"
+            )));
+        }
+        if !direction.iter().all(|x| x.is_finite()) || direction.norm() == 0.0 {
+            return Err(EngineError::Setup(format!(
+                "tilt BC (bctype 14) needs a nonzero direction (the axis it may not spin about), found {direction:?}"
+            )));
+        }
+        Ok(MasterBc {
+            bctype: 14,
+            ftype,
+            target: BcTarget::Rotation,
+            law: BcLaw::Tilt,
+            node,
+            direction,
+            nsteps: i64::MAX,
+            elapsed: 0,
+        })
+    }
+
     /// Extension bctype 11: half-sine pulse train; ftype 0 = force, 1 = displacement, for
     /// `duration` seconds (nsteps = trunc(duration/DT)).
     #[allow(clippy::too_many_arguments)]
@@ -426,14 +457,15 @@ impl MasterBc {
 
     /// How many numbers follow the direction in an extension record (docs/loading.md):
     /// bctype 10: `target gain vmax` (+ `area` for ftype 1); 11: `amplitude frequency rest
-    /// duration`; 12: `scale`, then a FILE word; 13: `target vmax` (+ `area` for ftype 1). `None`
-    /// for a bctype that is not an extension.
+    /// duration`; 12: `scale`, then a FILE word; 13: `target vmax` (+ `area` for ftype 1); 14:
+    /// none. `None` for a bctype that is not an extension.
     pub fn extension_fields(bctype: i64, ftype: i64) -> Option<usize> {
         match bctype {
             10 => Some(if ftype == 1 { 4 } else { 3 }),
             11 => Some(4),
             12 => Some(1),
             13 => Some(if ftype == 1 { 3 } else { 2 }),
+            14 => Some(0),
             _ => None,
         }
     }
@@ -453,7 +485,7 @@ impl MasterBc {
     ) -> Result<MasterBc, EngineError> {
         let want = Self::extension_fields(bctype, ftype).ok_or_else(|| {
             EngineError::Setup(format!(
-                "bctype {bctype} is not a bloks3d extension BC (10 servo, 11 pulse, 12 table, 13 pressure)"
+                "bctype {bctype} is not a bloks3d extension BC (10 servo, 11 pulse, 12 table, 13 pressure, 14 tilt)"
             ))
         })?;
         if values.len() != want {
@@ -474,6 +506,7 @@ impl MasterBc {
             11 => Self::pulse(
                 ftype, node, direction, values[0], values[1], values[2], values[3], dt,
             ),
+            14 => Self::tilt(ftype, node, direction),
             _ => {
                 let pts = points.ok_or_else(|| {
                     EngineError::Setup("table BC (bctype 12) needs the points of its FILE".into())
@@ -495,7 +528,7 @@ impl MasterBc {
     /// Whether the BC prescribes the motion of the whole body (node −1, rotation or translation):
     /// such a master is under pure displacement control (facts §4.4).
     pub fn is_whole_body_motion(&self) -> bool {
-        self.node == -1 && self.target != BcTarget::Force
+        self.node == -1 && self.target != BcTarget::Force && self.law != BcLaw::Tilt
     }
 
     /// Whether the BC is still acting (nsteps > 0).
@@ -534,7 +567,7 @@ impl MasterBc {
             BcLaw::Table { scale, points } => {
                 scale * (interpolate(points, (k + 1.0) * dt) - interpolate(points, k * dt))
             }
-            BcLaw::Servo { .. } | BcLaw::Pressure { .. } => 0.0,
+            BcLaw::Servo { .. } | BcLaw::Pressure { .. } | BcLaw::Tilt => 0.0,
         }
     }
 
@@ -553,7 +586,7 @@ impl MasterBc {
                 rest,
             } => amplitude * pulse_shape(*frequency, *rest, t),
             BcLaw::Table { scale, points } => scale * interpolate(points, t),
-            BcLaw::Servo { .. } | BcLaw::Pressure { .. } => 0.0,
+            BcLaw::Servo { .. } | BcLaw::Pressure { .. } | BcLaw::Tilt => 0.0,
         }
     }
 }

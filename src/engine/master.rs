@@ -20,6 +20,10 @@ pub struct MasterControl {
     /// `None` rotates under the moments (with the gyroscopic terms); `Some(ω)` imposes the
     /// angular velocity (zero: no rotation, the original's rigid master without a whole-body BC).
     pub rotation: Option<Vec3>,
+    /// With `rotation` free: a unit axis the master may not spin about (the tilt BC, bctype
+    /// 14). Set every cycle from the BCs, so it is not part of a restart.
+    #[serde(skip)]
+    pub no_spin: Option<Vec3>,
 }
 
 impl Default for MasterControl {
@@ -28,6 +32,7 @@ impl Default for MasterControl {
         MasterControl {
             translation: [None; 3],
             rotation: Some(Vec3::zeros()),
+            no_spin: None,
         }
     }
 }
@@ -131,10 +136,15 @@ impl Master {
         self.contact_force = fc;
         self.contact_moment = tc;
         let free_rot = self.control.rotation.is_none();
-        let (mut v, w, dq) = advance(
+        // The tilt BC: no spin about its axis a (torque and ω lose their a components).
+        let off_axis = |x: Vec3| match self.control.no_spin {
+            Some(a) => x - a * a.dot(&x),
+            None => x,
+        };
+        let (mut v, mut w, mut dq) = advance(
             self.velocity,
             if free_rot {
-                self.angular_velocity
+                off_axis(self.angular_velocity)
             } else {
                 Vec3::zeros()
             },
@@ -142,9 +152,19 @@ impl Master {
             self.mass,
             &self.moments,
             &f,
-            &if free_rot { t } else { Vec3::zeros() },
+            &if free_rot { off_axis(t) } else { Vec3::zeros() },
             k,
         );
+        if free_rot && self.control.no_spin.is_some() {
+            // The gyroscopic terms may bring back a component along a: drop it, and turn by
+            // what is left (the increment is in the body frame, as `advance` gives it).
+            w = off_axis(w);
+            let body = self.orientation.inverse_transform_vector(&w) * k.dt;
+            dq = (body.norm() >= k.zero).then(|| UnitQuaternion::from_scaled_axis(body));
+            if dq.is_none() {
+                w = Vec3::zeros();
+            }
+        }
         for d in 0..3 {
             if let Some(vd) = self.control.translation[d] {
                 v[d] = vd;

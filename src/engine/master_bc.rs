@@ -289,7 +289,12 @@ impl World {
             let mut dtheta = Vec3::zeros();
             let mut controlled = [false; 3];
             let mut fbc = Vec3::zeros();
+            let mut tilt: Option<Vec3> = None;
             for bc in bcs.iter_mut() {
+                if bc.law == BcLaw::Tilt {
+                    tilt = Some(bc.direction / bc.direction.norm());
+                    continue;
+                }
                 let node = bc.node;
                 let on_dof = move |d: Vec3| {
                     if node < 0 {
@@ -377,6 +382,7 @@ impl World {
                 ms.control = MasterControl {
                     translation: [Some(dx.x / dt), Some(dx.y / dt), Some(dx.z / dt)],
                     rotation: Some(dtheta / dt),
+                    no_spin: None,
                 };
                 ms.bc_force = Vec3::zeros();
             } else {
@@ -388,7 +394,12 @@ impl World {
                 }
                 ms.control = MasterControl {
                     translation: t,
-                    rotation: Some(Vec3::zeros()),
+                    rotation: if tilt.is_some() {
+                        None
+                    } else {
+                        Some(Vec3::zeros())
+                    },
+                    no_spin: tilt,
                 };
                 ms.bc_force = fbc;
             }

@@ -29,6 +29,18 @@ pub const MASTERS_HEADER: [&str; 21] = [
     "cycle", "time", "master", "x", "y", "z", "vx", "vy", "vz", "wx", "wy", "wz", "fx", "fy", "fz",
     "mx", "my", "mz", "fx_mean", "fy_mean", "fz_mean",
 ];
+/// Header of `shear-contacts.csv` (the shear box's held master at each print cycle, from the
+/// law's per-point forces): its contacts with x force, their summed x force, and the largest
+/// single contact's x force and share of the sum.
+pub const SHEAR_CONTACTS_HEADER: [&str; 7] = [
+    "cycle",
+    "time",
+    "master",
+    "contacts",
+    "fx_sum",
+    "fx_largest",
+    "largest_share",
+];
 /// Header of `blocks.csv` (tracked blocks: centroid position and velocity).
 pub const BLOCKS_HEADER: [&str; 9] = ["cycle", "time", "block", "x", "y", "z", "vx", "vy", "vz"];
 
@@ -50,6 +62,8 @@ pub enum Value {
     Int(i64),
     /// A real.
     Real(f64),
+    /// No value (an empty field).
+    Empty,
 }
 
 impl From<f64> for Value {
@@ -218,6 +232,7 @@ impl CsvHistory {
             match v {
                 Value::Int(i) => line.push_str(&i.to_string()),
                 Value::Real(x) => line.push_str(&fmt_real(*x)),
+                Value::Empty => {}
             }
         }
         line.push('\n');
@@ -284,19 +299,50 @@ pub fn block_rows(s: &Snapshot, track: &[usize]) -> Vec<Vec<Value>> {
         .collect()
 }
 
-/// The three histories of a run folder, written every NPRINT: `history.csv`, `masters.csv`
-/// and, when blocks are tracked, `blocks.csv`.
+/// The `shear-contacts.csv` row of master `held` in a snapshot ([`SHEAR_CONTACTS_HEADER`]), or
+/// none when the snapshot has no such master. The x force of each real contact on the master's
+/// pieces is summed over its points (the law's per-point forces); the largest is the one of
+/// largest magnitude, its share |largest| / |sum| (0 when the sum is 0).
+pub fn shear_contacts_row(s: &Snapshot, held: usize) -> Option<Vec<Value>> {
+    let m = s.masters.iter().find(|m| m.id == held)?;
+    let forces = s.master_contact_forces(m);
+    let with_x: Vec<f64> = forces.iter().map(|f| f.x).filter(|x| *x != 0.0).collect();
+    // + 0.0 writes an empty sum as 0, not -0.
+    let sum: f64 = with_x.iter().sum::<f64>() + 0.0;
+    let largest = with_x
+        .iter()
+        .copied()
+        .fold(0.0f64, |a, x| if x.abs() > a.abs() { x } else { a });
+    let share = if sum != 0.0 {
+        largest.abs() / sum.abs()
+    } else {
+        0.0
+    };
+    Some(vec![
+        s.cycle.into(),
+        s.time.into(),
+        held.into(),
+        with_x.len().into(),
+        sum.into(),
+        largest.into(),
+        share.into(),
+    ])
+}
+
+/// The histories of a run folder, written every NPRINT: `history.csv`, `masters.csv`,
+/// `blocks.csv` when blocks are tracked and `shear-contacts.csv` for a shear box.
 pub struct Histories {
     history: CsvHistory,
     masters: CsvHistory,
     blocks: Option<CsvHistory>,
     track: Vec<usize>,
+    shear: Option<(CsvHistory, usize)>,
 }
 
 impl Histories {
     /// Creates the files in run folder `out`; `track` lists the block ids for `blocks.csv`
-    /// (none: no file).
-    pub fn create(out: &Path, track: &[usize]) -> io::Result<Self> {
+    /// (none: no file), `shear_held` the master of `shear-contacts.csv` (none: no file).
+    pub fn create(out: &Path, track: &[usize], shear_held: Option<usize>) -> io::Result<Self> {
         Ok(Histories {
             history: CsvHistory::create(&out.join("history.csv"), &HISTORY_HEADER)?,
             masters: CsvHistory::create(&out.join("masters.csv"), &MASTERS_HEADER)?,
@@ -306,11 +352,23 @@ impl Histories {
                 Some(CsvHistory::create(&out.join("blocks.csv"), &BLOCKS_HEADER)?)
             },
             track: track.to_vec(),
+            shear: match shear_held {
+                Some(m) => Some((
+                    CsvHistory::create(&out.join("shear-contacts.csv"), &SHEAR_CONTACTS_HEADER)?,
+                    m,
+                )),
+                None => None,
+            },
         })
     }
 
     /// Reopens the files of `out` for a restart at cycle `cycle` (rows of later cycles dropped).
-    pub fn resume(out: &Path, cycle: u64, track: &[usize]) -> io::Result<Self> {
+    pub fn resume(
+        out: &Path,
+        cycle: u64,
+        track: &[usize],
+        shear_held: Option<usize>,
+    ) -> io::Result<Self> {
         Ok(Histories {
             history: CsvHistory::reopen_at_cycle(&out.join("history.csv"), &HISTORY_HEADER, cycle)?,
             masters: CsvHistory::reopen_at_cycle(&out.join("masters.csv"), &MASTERS_HEADER, cycle)?,
@@ -324,6 +382,17 @@ impl Histories {
                 )?)
             },
             track: track.to_vec(),
+            shear: match shear_held {
+                Some(m) => Some((
+                    CsvHistory::reopen_at_cycle(
+                        &out.join("shear-contacts.csv"),
+                        &SHEAR_CONTACTS_HEADER,
+                        cycle,
+                    )?,
+                    m,
+                )),
+                None => None,
+            },
         })
     }
 
@@ -337,6 +406,11 @@ impl Histories {
             for r in block_rows(s, &self.track) {
                 b.append(&r)?;
             }
+        }
+        if let Some((f, held)) = &mut self.shear
+            && let Some(r) = shear_contacts_row(s, *held)
+        {
+            f.append(&r)?;
         }
         Ok(())
     }
@@ -401,7 +475,7 @@ mod tests {
     fn histories_record_the_fixture() {
         let dir = tempfile::tempdir().unwrap();
         let s = two_cubes();
-        let mut h = Histories::create(dir.path(), &[1, 7]).unwrap();
+        let mut h = Histories::create(dir.path(), &[1, 7], None).unwrap();
         h.record(&s).unwrap();
         let hist = fs::read_to_string(dir.path().join("history.csv")).unwrap();
         let row: Vec<&str> = hist.lines().nth(1).unwrap().split(',').collect();

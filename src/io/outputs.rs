@@ -20,6 +20,9 @@ pub struct OutputOptions {
     pub legacy: LegacyOptions,
     /// Blocks tracked into `blocks.csv` (default: none, no file).
     pub track: Vec<usize>,
+    /// The shear box's held master (`--shear`'s UPPER): its contacts one by one go to
+    /// `shear-contacts.csv` (default: none, no file).
+    pub shear_held: Option<usize>,
 }
 
 impl Default for OutputOptions {
@@ -28,6 +31,7 @@ impl Default for OutputOptions {
             vtk: true,
             legacy: LegacyOptions::default(),
             track: Vec::new(),
+            shear_held: None,
         }
     }
 }
@@ -55,7 +59,7 @@ impl RunOutputs {
                 None
             },
             legacy: LegacyFiles::create(out, &opts.legacy)?,
-            histories: Histories::create(out, &opts.track)?,
+            histories: Histories::create(out, &opts.track, opts.shear_held)?,
             log: RunLog::create(out)?,
             rate: RateMeter::start(cycle),
         })
@@ -72,7 +76,7 @@ impl RunOutputs {
                 None
             },
             legacy: LegacyFiles::resume(out, &opts.legacy)?,
-            histories: Histories::resume(out, cycle, &opts.track)?,
+            histories: Histories::resume(out, cycle, &opts.track, opts.shear_held)?,
             log: RunLog::resume(out, cycle)?,
             rate: RateMeter::start(cycle),
         })

@@ -331,6 +331,25 @@ impl Snapshot {
         (f, m)
     }
 
+    /// The resultant force on the master of each real contact between one of its pieces and
+    /// another body, in directory order (summed over the contact's points; contacts between two
+    /// pieces of the same master are left out). They sum to [`Snapshot::master_resultant`]'s
+    /// force up to rounding.
+    pub fn master_contact_forces(&self, master: &MasterView) -> Vec<Vec3> {
+        let is_piece =
+            |id: usize, kind: BodyKind| kind != BodyKind::Wall && master.pieces.contains(&id);
+        self.real_contacts()
+            .filter_map(|c| {
+                let (on_a, on_b) = (is_piece(c.a, c.a_kind), is_piece(c.b, c.b_kind));
+                if on_a == on_b {
+                    return None;
+                }
+                let s = if on_b { 1.0 } else { -1.0 };
+                Some((0..c.points.len()).fold(Vec3::zeros(), |f, k| f + s * c.force_on_b(k)))
+            })
+            .collect()
+    }
+
     /// Global measures: kinetic energy of the non-fixed blocks, real contact count, deepest
     /// penetration, and the unbalanced force ratio: the mean over free individual blocks of
     /// |constant force + contact force| divided by the mean magnitude of the contact-point
