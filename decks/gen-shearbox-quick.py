@@ -2,7 +2,13 @@
 """Writes decks/shearbox-quick.deck (158 kPa), decks/shearbox-quick-248.deck and
 decks/shearbox-quick-317.deck: the quick direct shear test of thesis 3.2.3 at its three normal
 stresses. Same particles, same box, same stages; only the pressure BC's target differs. Run from
-the repository root; the decks are checked in, so the generation points are seeded (3)."""
+the repository root; the decks are checked in, so the generation points are seeded (3).
+
+It also writes decks/shearbox-lab.deck, -lab-248 and -lab-317: the same sample in the apparatus
+of docs/shearbox.md, with the apparatus parameters below (APPARATUS) as documented deck
+parameters: the gap between the halves, the steel-stone friction, how the ring is held in z
+while shearing, a plate that may tilt (bctype 14) and the shearing speed. The shearbox-quick
+decks keep the original apparatus (their goldens)."""
 import random
 
 NORMAL_STRESSES = ((158, "shearbox-quick"), (248, "shearbox-quick-248"), (317, "shearbox-quick-317"))
@@ -137,11 +143,71 @@ RUNN
 17000 500 17000 17000
 """
 
+# The apparatus of the lab decks (docs/shearbox.md says why each value).
+APPARATUS = {
+    # gap between the lower box's rim and the ring's bottom (m); the quick decks have 1 mm
+    "gap": 0.002,
+    # steel-stone friction coefficient (tan of the interface angle) of box, ring and plate,
+    # set after compaction (compaction stays frictionless)
+    "steel_friction": 0.40,
+    # "locked": the ring is held in x, y, z (the quick decks); "free": held in x and y only
+    # while shearing, so it rides on the sample under its own weight and the wall friction
+    "ring_z": "free",
+    # the loading plate may tilt about x and y (bctype 14)
+    "tilt_plate": True,
+    # lower box speed (m/s) and travel (m)
+    "shear_speed": 0.025,
+    "travel": 0.025,
+}
+
+# Top of the lower box's rim and the ring's bottom below its centroid (libraries/shearbox.lib).
+BOX_RIM_Z = 0.15 + 0.11047169811320753
+RING_BOTTOM = 0.03282051282051283
+
+def lab_deck(kpa, name, genb, pts, a):
+    ring_z = BOX_RIM_Z + a["gap"] + RING_BOTTOM
+    text = HEAD.format(name=name, kpa=kpa, n=len(pts)) + INIT + MASTERS + genb + TAIL.format(pa=kpa * 1000)
+    head_note = (
+        "// Apparatus (docs/shearbox.md): gap %.4g m, steel-stone friction %.4g (after compaction),\n"
+        "// ring %s in z while shearing, loading plate %s, shearing at %.4g m/s over %.4g m.\n"
+        % (a["gap"], a["steel_friction"], "held" if a["ring_z"] == "locked" else "free",
+           "free to tilt (bctype 14)" if a["tilt_plate"] else "level", a["shear_speed"], a["travel"]))
+    text = text.replace("// Run with: bloks3d run decks/%s.deck\n" % name,
+                        head_note + "// Run with: bloks3d run decks/%s.deck\n" % name)
+    text = text.replace("0.4 0.4 0.2943\n", "0.4 0.4 %.6f\n" % ring_z)
+    text = text.replace("// upper ring on the lower box (1 mm gap), held: x, y, z locked",
+                        "// upper ring over the lower box (%.4g mm gap), held: x, y, z locked" % (a["gap"] * 1e3))
+    mu = a["steel_friction"]
+    chng = "".join("CHNG\nCONTACTPROP %d 0 2.0e7 1.0e7 %.6g\n" % (m, mu) for m in (1, 2, 3))
+    text = text.replace("CHNG\nTIMESTEP 0.1\n", chng + "CHNG\nTIMESTEP 0.1\n")
+    plate_bcs = "3 1 0 0 1 0 0 0 0 1 0 1 0 1 0 0 0 13 1 2 0 0 -1 %d 0.5 0.09" % (kpa * 1000)
+    if a["tilt_plate"]:
+        text = text.replace(plate_bcs, "4 1 0 0 1 0 0 0 0 1 0 1 0 1 0 0 0 13 1 2 0 0 -1 %d 0.5 0.09 14 0 -1 0 0 1" % (kpa * 1000))
+        text = text.replace("// loading plate 2 mm above z = 0.33: x, y locked; z pressed down by the pressure BC",
+                            "// loading plate 2 mm above z = 0.33: x, y locked; z pressed down by the pressure BC;\n// free to tilt about x and y (14 0 -1 0 0 1)")
+    v, d = a["shear_speed"], a["travel"]
+    # DT after CHNG TIMESTEP 0.1 (from a run: 1.50754e-5 s); 400 cycles of rest at the end
+    steps = int(d / v / 1.50754e-5) + 400
+    old_mblk = "MBLK\n1\n// master 0 (lower box): y, z locked; x moved by 25 mm at 0.1 m/s\n1 0 3 1 0 1 0 1 0 0 0 1 0 2 0 0 1 0 0 1 0 0 1 0 0 0.025 0.1\nRUNN\n17000 500 17000 17000\n"
+    assert old_mblk in text
+    mblk = "MBLK\n%d\n// master 0 (lower box): y, z locked; x moved by %.4g mm at %.4g m/s\n1 0 3 1 0 1 0 1 0 0 0 1 0 2 0 0 1 0 0 1 0 0 1 0 0 %.6g %.6g\n" % (
+        2 if a["ring_z"] == "free" else 1, d * 1e3, v, d, v)
+    if a["ring_z"] == "free":
+        mblk += "// master 1 (ring): x, y locked; z free (it rides on the sample)\n1 1 2 1 0 0 1 0 0 0 0 1 0 1 0 1 0 0 0\n"
+    nprint = max(500, (steps // 34) // 500 * 500)
+    mblk += "RUNN\n%d %d %d %d\n" % (steps, nprint, steps, steps)
+    text = text.replace(old_mblk, mblk)
+    ncmd = 16 + 3
+    text = text.replace("// bloks3d-shear: 0:1:0.09:2\n16\n", "// bloks3d-shear: 0:1:0.09:2\n%d\n" % ncmd)
+    return text
+
 def main():
     pts = points()
     genb = "GENB\nLIBRARY\n%d\n0\n" % len(pts) + "".join("%.4f %.4f %.4f\n" % p for p in pts)
     for kpa, name in NORMAL_STRESSES:
         text = HEAD.format(name=name, kpa=kpa, n=len(pts)) + INIT + MASTERS + genb + TAIL.format(pa=kpa * 1000)
         open("decks/%s.deck" % name, "w").write(text)
+        lab = name.replace("shearbox-quick", "shearbox-lab")
+        open("decks/%s.deck" % lab, "w").write(lab_deck(kpa, lab, genb, pts, APPARATUS))
 
 main()

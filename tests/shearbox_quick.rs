@@ -57,18 +57,25 @@ fn read_shear(out: &Path) -> Vec<ShearRow> {
             "time",
             "shear_displacement",
             "shear_stress",
-            "normal_stress"
+            "normal_stress",
+            "ring_uplift",
+            "normal_stress_total",
+            "largest_contact_share"
         ]
     );
     lines
         .map(|l| {
-            let v: Vec<f64> = l.split(',').map(|x| x.parse().unwrap()).collect();
+            let f: Vec<&str> = l.split(',').collect();
+            let v: Vec<f64> = f[..7].iter().map(|x| x.parse().unwrap()).collect();
             ShearRow {
                 cycle: v[0] as u64,
                 time: v[1],
                 displacement: v[2],
                 shear_stress: v[3],
                 normal_stress: v[4],
+                ring_uplift: v[5],
+                normal_stress_total: v[6],
+                largest_contact_share: f[7].parse().ok(),
             }
         })
         .collect()
@@ -229,5 +236,51 @@ fn quick_deck_matches_its_golden_outputs() {
     );
     for (f, verdict) in &v {
         assert!(verdict.agrees(), "{f}: {verdict}");
+    }
+}
+
+/// Issue 15 point 1: `shear.csv` reports what the plate does not see. The ring uplift is the
+/// ring's vertical contact resultant over the area (masters.csv `fz_mean` of master 1 / 0.09 m²),
+/// the total normal stress is plate + uplift (vertical equilibrium of the upper half), and the
+/// largest single contact's share of the ring's x force (shear-contacts.csv, from the law's
+/// per-point forces) is given at every shearing row (it may exceed 1 where other contacts
+/// push the other way). These quick decks hold the ring in z,
+/// so the stones wedged under its wall push it up: the uplift and the share are printed (see
+/// docs/shearbox.md for what they mean), not bounded.
+#[test]
+fn ring_uplift_and_largest_contact_share_are_reported() {
+    for r in &runs().runs {
+        let masters = std::fs::read_to_string(r.out.join("masters.csv")).unwrap();
+        let mut lines = masters.lines();
+        let head: Vec<&str> = lines.next().unwrap().split(',').collect();
+        let col = |n: &str| head.iter().position(|h| *h == n).unwrap();
+        let (ci, mi, fzi) = (col("cycle"), col("master"), col("fz_mean"));
+        let ring: std::collections::BTreeMap<u64, f64> = lines
+            .map(|l| l.split(',').collect::<Vec<_>>())
+            .filter(|f| f[mi] == "1")
+            .map(|f| (f[ci].parse().unwrap(), f[fzi].parse().unwrap()))
+            .collect();
+        let mut worst_share: f64 = 0.0;
+        let mut uplift_at_peak = 0.0;
+        let p = peak(r);
+        for x in shearing(r) {
+            assert_eq!(x.ring_uplift, ring[&x.cycle] / 0.09, "cycle {}", x.cycle);
+            assert_eq!(x.normal_stress_total, x.normal_stress + x.ring_uplift);
+            let s = x.largest_contact_share.expect("a share at every row");
+            assert!(s >= 0.0 && s.is_finite(), "share {s}");
+            worst_share = worst_share.max(s);
+            if x.shear_stress == p {
+                uplift_at_peak = x.ring_uplift;
+            }
+        }
+        eprintln!(
+            "{:.0} kPa: peak {:.1} kPa, ring uplift at the peak {:.1} kPa, τ/(σ + uplift) {:.3}, largest single-contact share while shearing {:.2}",
+            r.stress / 1e3,
+            p / 1e3,
+            uplift_at_peak / 1e3,
+            p / (r.stress + uplift_at_peak),
+            worst_share
+        );
+        assert!(shearing(r).count() >= 30);
     }
 }

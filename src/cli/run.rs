@@ -246,13 +246,27 @@ pub fn shear_plot(out: &Path) -> anyhow::Result<()> {
     let text = std::fs::read_to_string(out.join("shear.csv"))?;
     let mut pts = Vec::new();
     let mut normal = Vec::new();
+    // The issue-15 columns, when the file has them: (mm, uplift kPa, total normal kPa, share).
+    let mut extra: Vec<(f64, f64, f64, Option<f64>)> = Vec::new();
+    let mut cycles = Vec::new();
     for l in text.lines().skip(1) {
-        let c: Vec<f64> = l.split(',').filter_map(|v| v.parse().ok()).collect();
-        if c.len() == 5 {
+        let f: Vec<&str> = l.split(',').collect();
+        let c: Vec<f64> = f.iter().take(7).filter_map(|v| v.parse().ok()).collect();
+        if c.len() >= 5 {
             pts.push((c[2] * 1e3, c[3] / 1e3));
             normal.push((c[2] * 1e3, c[4] / 1e3));
+            cycles.push(c[0] as u64);
+        }
+        if c.len() == 7 {
+            extra.push((
+                c[2] * 1e3,
+                c[5] / 1e3,
+                c[6] / 1e3,
+                f.get(7).and_then(|v| v.parse().ok()),
+            ));
         }
     }
+    shear_report(out, &pts, &normal, &extra, &cycles);
     // The peak while shearing (rows with a shear displacement), not the impact of the plate.
     let shearing: Vec<(f64, f64)> = pts.iter().copied().filter(|p| p.0 > 0.0).collect();
     match shear_peak(&shearing) {
@@ -280,6 +294,79 @@ pub fn shear_plot(out: &Path) -> anyhow::Result<()> {
             ("normal stress".to_string(), normal),
         ],
     )
+}
+
+/// Prints what tells whether the peak is the sample's strength (docs/shearbox.md): at the
+/// largest shear stress while shearing, the plate's and the total normal stress, the ring
+/// uplift, τ/σ for both, the largest single contact's share; the largest share over the
+/// shearing rows; and, from `history.csv`, the unbalanced-force ratio and kinetic energy at the
+/// last print row before shearing starts.
+fn shear_report(
+    out: &Path,
+    pts: &[(f64, f64)],
+    normal: &[(f64, f64)],
+    extra: &[(f64, f64, f64, Option<f64>)],
+    cycles: &[u64],
+) {
+    let Some(i) = pts
+        .iter()
+        .enumerate()
+        .filter(|(_, p)| p.0 > 0.0)
+        .max_by(|a, b| a.1.1.total_cmp(&b.1.1))
+        .map(|(i, _)| i)
+    else {
+        return;
+    };
+    let (tau, sigma) = (pts[i].1, normal[i].1);
+    if sigma > 0.0 {
+        println!("tau_over_sigma_at_peak: {:.3}", tau / sigma);
+    }
+    if let Some(&(_, uplift, total, share)) = extra.get(i) {
+        println!("ring_uplift_at_peak_kpa: {uplift:.1}");
+        println!("normal_stress_total_at_peak_kpa: {total:.1}");
+        if total > 0.0 {
+            println!("tau_over_sigma_total_at_peak: {:.3}", tau / total);
+        }
+        if let Some(s) = share {
+            println!("largest_contact_share_at_peak: {s:.3}");
+        }
+        let worst = extra
+            .iter()
+            .filter(|e| e.0 > 0.0)
+            .filter_map(|e| e.3)
+            .fold(0.0f64, f64::max);
+        println!("largest_contact_share_max_while_shearing: {worst:.3}");
+    }
+    // The last print row before the first shearing row.
+    let Some(first) = pts.iter().position(|p| p.0 > 0.0) else {
+        return;
+    };
+    let Some(&start) = first.checked_sub(1).and_then(|k| cycles.get(k)) else {
+        return;
+    };
+    let Ok(h) = std::fs::read_to_string(out.join("history.csv")) else {
+        return;
+    };
+    let mut lines = h.lines();
+    let head: Vec<&str> = lines.next().unwrap_or("").split(',').collect();
+    let col = |n: &str| head.iter().position(|x| *x == n);
+    let (Some(ci), Some(ki), Some(ui)) = (
+        col("cycle"),
+        col("kinetic_energy"),
+        col("unbalanced_force_ratio"),
+    ) else {
+        return;
+    };
+    for l in lines {
+        let f: Vec<&str> = l.split(',').collect();
+        if f.get(ci).and_then(|v| v.parse::<u64>().ok()) == Some(start) {
+            println!(
+                "at_shear_start: cycle {start}, kinetic_energy {} J, unbalanced_force_ratio {}",
+                f.get(ki).unwrap_or(&"?"),
+                f.get(ui).unwrap_or(&"?")
+            );
+        }
+    }
 }
 
 /// The drop after the maximum that makes it a peak (a fraction of the maximum).

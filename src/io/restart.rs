@@ -29,6 +29,12 @@ pub const MAGIC: &[u8; 8] = b"BLOKS3DR";
 /// older variants), so every version-1 payload decodes unchanged as version 2: this build reads
 /// both ([`READS_VERSIONS`]). A build that reads only version 1 refuses a version-2 file with a
 /// clear message instead of a decode error on a BC it does not know.
+///
+/// The tilt BC (`BcLaw::Tilt`, issue 15) is appended after `Pressure` the same way and carries
+/// no state, and `MasterControl::no_spin` is rebuilt from the BCs every cycle (not saved): a
+/// payload without a tilt BC is byte-identical to before. No version is raised for it; the
+/// next version raise (3) should name it, so that an older build refuses a restart holding a
+/// tilt BC with a message rather than a decode error.
 pub const FORMAT_VERSION: u32 = 2;
 /// The restart format versions this build reads.
 pub const READS_VERSIONS: [u32; 2] = [1, 2];
