@@ -13,8 +13,8 @@ import random
 
 NORMAL_STRESSES = ((158, "shearbox-quick"), (248, "shearbox-quick-248"), (317, "shearbox-quick-317"))
 
-def points():
-    rng = random.Random(3)
+def points(seed=3):
+    rng = random.Random(seed)
     pts = []
     jit = lambda: rng.uniform(-0.004, 0.004)
     # Lower box (inside x 0.22-0.58, y 0.25-0.55, floor top z 0.1005): 2 layers of 5 x 4.
@@ -147,17 +147,25 @@ RUNN
 APPARATUS = {
     # gap between the lower box's rim and the ring's bottom (m); the quick decks have 1 mm
     "gap": 0.002,
-    # steel-stone friction coefficient (tan of the interface angle) of box, ring and plate,
-    # set after compaction (compaction stays frictionless)
+    # steel-stone friction coefficient (tan of the interface angle) of the lower box's and the
+    # ring's walls, set after compaction (compaction stays frictionless)
     "steel_friction": 0.40,
-    # "locked": the ring is held in x, y, z (the quick decks); "free": held in x and y only
+    # the loading plate's friction on the stones (a bladder membrane: 0)
+    "plate_friction": 0.0,
+    # "locked": the ring is held in x, y, z (the frame holds it); "free": held in x and y only
     # while shearing, so it rides on the sample under its own weight and the wall friction
-    "ring_z": "free",
+    "ring_z": "locked",
     # the loading plate may tilt about x and y (bctype 14)
     "tilt_plate": True,
     # lower box speed (m/s) and travel (m)
     "shear_speed": 0.025,
     "travel": 0.025,
+    # rest under the normal load before shearing: REST with these limits (unbalanced-force
+    # ratio, kinetic energy J) within at most this many cycles, with this global damping ratio
+    # while it runs (switched off again for shearing); None: the quick decks' fixed 7000 cycles
+    "rest": None,
+    # the seed of the particles' start points (a replicate is another seed; 3 = the quick decks)
+    "seed": 3,
 }
 
 # Top of the lower box's rim and the ring's bottom below its centroid (libraries/shearbox.lib).
@@ -168,23 +176,36 @@ def lab_deck(kpa, name, genb, pts, a):
     ring_z = BOX_RIM_Z + a["gap"] + RING_BOTTOM
     text = HEAD.format(name=name, kpa=kpa, n=len(pts)) + INIT + MASTERS + genb + TAIL.format(pa=kpa * 1000)
     head_note = (
-        "// Apparatus (docs/shearbox.md): gap %.4g m, steel-stone friction %.4g (after compaction),\n"
-        "// ring %s in z while shearing, loading plate %s, shearing at %.4g m/s over %.4g m.\n"
-        % (a["gap"], a["steel_friction"], "held" if a["ring_z"] == "locked" else "free",
-           "free to tilt (bctype 14)" if a["tilt_plate"] else "level", a["shear_speed"], a["travel"]))
+        "// Apparatus (docs/shearbox.md): gap %.4g m, steel-stone friction %.4g on the walls and %.4g\n"
+        "// on the plate (after compaction), ring %s in z while shearing, loading plate %s,\n"
+        "// shearing at %.4g m/s over %.4g m; start points seeded %d.\n"
+        % (a["gap"], a["steel_friction"], a["plate_friction"], "held" if a["ring_z"] == "locked" else "free",
+           "free to tilt (bctype 14)" if a["tilt_plate"] else "level", a["shear_speed"], a["travel"], a["seed"]))
     text = text.replace("// Run with: bloks3d run decks/%s.deck\n" % name,
                         head_note + "// Run with: bloks3d run decks/%s.deck\n" % name)
     text = text.replace("0.4 0.4 0.2943\n", "0.4 0.4 %.6f\n" % ring_z)
     text = text.replace("// upper ring on the lower box (1 mm gap), held: x, y, z locked",
                         "// upper ring over the lower box (%.4g mm gap), held: x, y, z locked" % (a["gap"] * 1e3))
-    mu = a["steel_friction"]
-    chng = "".join("CHNG\nCONTACTPROP %d 0 2.0e7 1.0e7 %.6g\n" % (m, mu) for m in (1, 2, 3))
+    mus = (a["steel_friction"], a["steel_friction"], a["plate_friction"])
+    chng = "".join("CHNG\nCONTACTPROP %d 0 2.0e7 1.0e7 %.6g\n" % (m, mu) for m, mu in zip((1, 2, 3), mus))
     text = text.replace("CHNG\nTIMESTEP 0.1\n", chng + "CHNG\nTIMESTEP 0.1\n")
     plate_bcs = "3 1 0 0 1 0 0 0 0 1 0 1 0 1 0 0 0 13 1 2 0 0 -1 %d 0.5 0.09" % (kpa * 1000)
     if a["tilt_plate"]:
         text = text.replace(plate_bcs, "4 1 0 0 1 0 0 0 0 1 0 1 0 1 0 0 0 13 1 2 0 0 -1 %d 0.5 0.09 14 0 -1 0 0 1" % (kpa * 1000))
         text = text.replace("// loading plate 2 mm above z = 0.33: x, y locked; z pressed down by the pressure BC",
                             "// loading plate 2 mm above z = 0.33: x, y locked; z pressed down by the pressure BC;\n// free to tilt about x and y (14 0 -1 0 0 1)")
+    ncmd = 16 + 3
+    if a["rest"] is not None:
+        r = a["rest"]
+        old_load = "RUNN\n7000 500 7000 7000\nMBLK\n"
+        assert old_load in text
+        text = text.replace(old_load,
+            "RUNN\n2000 500 2000 2000\n"
+            "// the plate has reached the load; rest under it, damped (GLDGRT %g), then undamped\n"
+            "// REST NCYCLE_MAX NPRINT NPLOT NRESTART UFR_MAX KE_MAX\n"
+            "CHNG\nGLDGRT %g\nREST\n%d 500 %d %d %g %g\nCHNG\nGLDGRT 0.0\nMBLK\n"
+            % (r["gldgrt"], r["gldgrt"], r["cycles"], r["cycles"], r["cycles"], r["ufr"], r["ke"]))
+        ncmd += 3
     v, d = a["shear_speed"], a["travel"]
     # DT after CHNG TIMESTEP 0.1 (from a run: 1.50754e-5 s); 400 cycles of rest at the end
     steps = int(d / v / 1.50754e-5) + 400
@@ -197,9 +218,16 @@ def lab_deck(kpa, name, genb, pts, a):
     nprint = max(500, (steps // 34) // 500 * 500)
     mblk += "RUNN\n%d %d %d %d\n" % (steps, nprint, steps, steps)
     text = text.replace(old_mblk, mblk)
-    ncmd = 16 + 3
     text = text.replace("// bloks3d-shear: 0:1:0.09:2\n16\n", "// bloks3d-shear: 0:1:0.09:2\n%d\n" % ncmd)
     return text
+
+def write_lab(path, kpa, a):
+    """Writes one lab deck at `kpa` with apparatus `a` (a copy of APPARATUS, changed) to `path`:
+    the replicates and rate variants of docs/shearbox.md."""
+    pts = points(a["seed"])
+    genb = "GENB\nLIBRARY\n%d\n0\n" % len(pts) + "".join("%.4f %.4f %.4f\n" % p for p in pts)
+    name = path.rsplit("/", 1)[-1].removesuffix(".deck")
+    open(path, "w").write(lab_deck(kpa, name, genb, pts, a))
 
 def main():
     pts = points()
@@ -208,6 +236,7 @@ def main():
         text = HEAD.format(name=name, kpa=kpa, n=len(pts)) + INIT + MASTERS + genb + TAIL.format(pa=kpa * 1000)
         open("decks/%s.deck" % name, "w").write(text)
         lab = name.replace("shearbox-quick", "shearbox-lab")
-        open("decks/%s.deck" % lab, "w").write(lab_deck(kpa, lab, genb, pts, APPARATUS))
+        write_lab("decks/%s.deck" % lab, kpa, APPARATUS)
 
-main()
+if __name__ == "__main__":
+    main()

@@ -1047,7 +1047,7 @@ fn rrst_of_a_restart_the_previous_stage_does_not_write() {
     assert!(w.iter().any(|h| h.starts_with("t.deck:20:1: warning: RRST: file: the previous stage does not write 'run_700': it writes run_500, run_1000")), "{w:#?}");
 }
 
-// ----- extension master BCs (bctype 10 servo, 11 pulse, 12 table, 13 pressure; docs/loading.md) ----------
+// ----- extension master BCs (bctype 10 servo, 11 pulse, 12 table, 13 pressure, 14 tilt; docs/loading.md) ----------
 
 /// A deck with one library master, then `MBLK` giving master 0 the BC lines `bcs`.
 fn ext_bc_deck(bcs: &[&str]) -> String {
@@ -1073,13 +1073,16 @@ fn extension_bcs_valid_with_typed_fields() {
         "12 1 0 1 0 0 0.001 hist.csv",
         "1 0 0 1 0 0 0 0",
         "13 1 2 0 0 -1 158000 0.5 0.09",
+        "14 0 -1 0 0 1",
     ]);
     let c = ok(&deck);
     let m = first::<mblk::Mblk>(&c);
     let mblk::MblkEntry::Master { bcs, .. } = &m.entries[0] else {
         panic!("{:?}", m.entries[0])
     };
-    assert_eq!(bcs.len(), 6);
+    assert_eq!(bcs.len(), 7);
+    // bctype 14 (tilt) has no value: nothing follows the direction.
+    assert!(matches!(&bcs[6].ext, Some(ExtBc::Tilt)) && bcs[6].value.value == 0.0);
     assert!(
         matches!(&bcs[5].ext, Some(ExtBc::Pressure { vmax, area: Some(a) }) if vmax.value == 0.5 && a.value == 0.09)
     );
@@ -1112,7 +1115,7 @@ fn extension_bcs_valid_with_typed_fields() {
 #[test]
 fn extension_bcs_malformed() {
     // (record, index of the offending token, field named).
-    let cases: [(&str, usize, &str); 13] = [
+    let cases: [(&str, usize, &str); 15] = [
         ("10 1 2 0 0 -1 158000 0 0.05 zero", 9, "area"),
         ("10 1 2 0 0 -1 158000 0 0.05 -0.09", 9, "area"),
         ("10 0 2 0 0 -1 1000 0 0", 8, "vmax"),
@@ -1120,7 +1123,9 @@ fn extension_bcs_malformed() {
         ("11 0 2 0 0 -1 500 0 0.5 2", 7, "frequency"),
         ("11 0 2 0 0 -1 500 1 -0.5 2", 8, "rest"),
         ("11 1 2 0 0 -1 500 1 0.5 0", 9, "duration"),
-        ("14 0 2 0 0 -1 500 1", 0, "bctype"),
+        ("15 0 2 0 0 -1 500 1", 0, "bctype"),
+        ("14 1 -1 0 0 1", 1, "ftype"),
+        ("14 0 2 0 0 1", 2, "node"),
         ("13 1 2 0 0 -1 158000 0.5 0", 8, "area"),
         ("13 0 2 0 0 -1 1000 0", 7, "vmax"),
         ("13 0 -1 0 0 -1 1000 0.5", 2, "node"),

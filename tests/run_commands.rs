@@ -588,3 +588,71 @@ fn table_bc_missing_file_is_a_clear_error() {
     eprintln!("{msg}");
     assert!(msg.contains("GENM") && msg.contains("nowhere.csv"), "{msg}");
 }
+
+/// REST (a bloks3d extension, docs/shearbox.md): a cube dropped 2 mm onto a plane (contact
+/// damping CTDGRT 0.2) runs as RUNN does until a print row has an unbalanced-force ratio and a kinetic
+/// energy at or below the limits, and ends there (well before NCYCLE_MAX), logging both; the
+/// last history.csv row is that row. With limits it cannot meet in 200 cycles it stops the run
+/// with an error naming REST, the limits and the last row's measures.
+#[test]
+fn rest_runs_until_at_rest_or_fails() {
+    let deck = |rest: &str| {
+        vec![
+            c(INIT),
+            c("ABND\n1\n0 0.5 0.5 0.1 0 0 1 0\n"),
+            cubes(0.025, &[(0.5, 0.5, 0.127)]),
+            c(rest),
+        ]
+    };
+    let r = run(&deck("REST\n50000 100 50000 1000000 0.01 1e-6\n"));
+    let w = r.s.world.as_ref().unwrap();
+    let log = std::fs::read_to_string(r.dir.path().join("out/run.log")).unwrap();
+    let line = log
+        .lines()
+        .find(|l| l.contains("REST: at rest after"))
+        .unwrap_or_else(|| panic!("{log}"));
+    eprintln!("{line}");
+    let n: u64 = line
+        .split("at rest after ")
+        .nth(1)
+        .and_then(|t| t.split(' ').next())
+        .and_then(|t| t.parse().ok())
+        .unwrap();
+    assert!(n > 100 && n < 50000 && n % 100 == 0, "{n}");
+    assert!(w.contact_count() > 0);
+    assert_eq!(w.total_cycles(), n);
+    let hist = std::fs::read_to_string(r.dir.path().join("out/history.csv")).unwrap();
+    let last: Vec<f64> = hist
+        .lines()
+        .last()
+        .unwrap()
+        .split(',')
+        .map(|v| v.parse().unwrap())
+        .collect();
+    assert_eq!(last[0] as u64, n);
+    assert!(last[2] <= 1e-6 && last[6] <= 0.01, "{last:?}");
+    // Not at rest within 200 cycles of the drop: a clear error.
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path().join("t.deck");
+    let cmds = deck("REST\n200 100 200 1000000 1e-9 1e-12\n");
+    std::fs::write(&d, format!("{}\n{}", cmds.len(), cmds.join(""))).unwrap();
+    let st = RunSettings::new(
+        &d,
+        &dir.path().join("out"),
+        &root().join("libraries/cube.lib"),
+    );
+    let ctl = RunControl {
+        dialect: Dialect::Auto,
+        progress: Progress::Quiet,
+        stop_after_cycles: None,
+    };
+    let Err(e) = interp::run_deck_session(st, &ctl) else {
+        panic!("REST must fail when the model is not at rest")
+    };
+    let msg = e.to_string();
+    eprintln!("{msg}");
+    assert!(
+        msg.contains("REST") && msg.contains("not at rest after NCYCLE_MAX = 200 cycles"),
+        "{msg}"
+    );
+}

@@ -60,7 +60,8 @@ fn read_shear(out: &Path) -> Vec<ShearRow> {
             "normal_stress",
             "ring_uplift",
             "normal_stress_total",
-            "largest_contact_share"
+            "largest_contact_share",
+            "shear_stress_total"
         ]
     );
     lines
@@ -76,6 +77,7 @@ fn read_shear(out: &Path) -> Vec<ShearRow> {
                 ring_uplift: v[5],
                 normal_stress_total: v[6],
                 largest_contact_share: f[7].parse().ok(),
+                shear_stress_total: f[8].parse().unwrap(),
             }
         })
         .collect()

@@ -246,8 +246,9 @@ pub fn shear_plot(out: &Path) -> anyhow::Result<()> {
     let text = std::fs::read_to_string(out.join("shear.csv"))?;
     let mut pts = Vec::new();
     let mut normal = Vec::new();
-    // The issue-15 columns, when the file has them: (mm, uplift kPa, total normal kPa, share).
-    let mut extra: Vec<(f64, f64, f64, Option<f64>)> = Vec::new();
+    // The issue-15 columns, when the file has them: (mm, uplift kPa, total normal kPa, share,
+    // total shear kPa).
+    let mut extra: Vec<(f64, f64, f64, Option<f64>, f64)> = Vec::new();
     let mut cycles = Vec::new();
     for l in text.lines().skip(1) {
         let f: Vec<&str> = l.split(',').collect();
@@ -257,12 +258,13 @@ pub fn shear_plot(out: &Path) -> anyhow::Result<()> {
             normal.push((c[2] * 1e3, c[4] / 1e3));
             cycles.push(c[0] as u64);
         }
-        if c.len() == 7 {
+        if let (true, Some(total)) = (c.len() == 7, f.get(8).and_then(|v| v.parse::<f64>().ok())) {
             extra.push((
                 c[2] * 1e3,
                 c[5] / 1e3,
                 c[6] / 1e3,
                 f.get(7).and_then(|v| v.parse().ok()),
+                total / 1e3,
             ));
         }
     }
@@ -305,7 +307,7 @@ fn shear_report(
     out: &Path,
     pts: &[(f64, f64)],
     normal: &[(f64, f64)],
-    extra: &[(f64, f64, f64, Option<f64>)],
+    extra: &[(f64, f64, f64, Option<f64>, f64)],
     cycles: &[u64],
 ) {
     let Some(i) = pts
@@ -321,7 +323,7 @@ fn shear_report(
     if sigma > 0.0 {
         println!("tau_over_sigma_at_peak: {:.3}", tau / sigma);
     }
-    if let Some(&(_, uplift, total, share)) = extra.get(i) {
+    if let Some(&(_, uplift, total, share, _)) = extra.get(i) {
         println!("ring_uplift_at_peak_kpa: {uplift:.1}");
         println!("normal_stress_total_at_peak_kpa: {total:.1}");
         if total > 0.0 {
@@ -336,6 +338,18 @@ fn shear_report(
             .filter_map(|e| e.3)
             .fold(0.0f64, f64::max);
         println!("largest_contact_share_max_while_shearing: {worst:.3}");
+        // The upper half's whole horizontal reaction (ring + plate), its own peak.
+        let peak_total = extra
+            .iter()
+            .filter(|e| e.0 > 0.0)
+            .map(|e| (e.4, e.2))
+            .max_by(|a, b| a.0.total_cmp(&b.0));
+        if let Some((t, n)) = peak_total {
+            println!("peak_shear_stress_total_kpa: {t:.1}");
+            if n > 0.0 {
+                println!("tau_total_over_sigma_total_at_its_peak: {:.3}", t / n);
+            }
+        }
     }
     // The last print row before the first shearing row.
     let Some(first) = pts.iter().position(|p| p.0 > 0.0) else {

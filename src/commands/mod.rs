@@ -37,7 +37,7 @@ macro_rules! commands {
 
 commands!(
     cnfg, init, rrst, wrst, genb, genm, chng, zvel, runn, abnd, ebnd, mbnd, mblk, cblk, amat, afrc,
-    ehbk, skct, ebkr, cmbc, otpc, otsc, afdm, ahfdm;
+    ehbk, skct, ebkr, cmbc, otpc, otsc, afdm, ahfdm, rest;
     refused: WSNG, MBLKD, RUNSTATIC, RUNDYNAMIC, APIDCF, ACPM
 );
 

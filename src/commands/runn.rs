@@ -50,134 +50,17 @@ impl Command for Runn {
     /// divides by zero) means never. Resumed inside this RUNN, it continues at the restart's
     /// cycle.
     fn apply(&self, s: &mut Session) -> Result<(), RunError> {
-        use super::session::Progress;
         let n = u64::try_from(self.ncycle.value).unwrap_or(0);
         let every = |v: &Spanned<i64>| u64::try_from(v.value).unwrap_or(0);
-        let (nprint, nplot, nrestart) = (
-            every(&self.nprint),
-            every(&self.nplot),
-            every(&self.nrestart),
-        );
-        let due = |k: u64, c1: u64| k > 0 && c1.is_multiple_of(k);
-        let start = match s.resume_cycle.take() {
-            Some(c) => c,
-            None => {
-                s.world("RUNN")?.begin_run();
-                0
-            }
-        };
-        if let Some(o) = &mut s.outputs {
-            o.restart_rate(s.state.out_cycle);
-        }
-        s.force_means.reset();
         let eliminated_before = s.world("RUNN")?.eliminations().len();
-        let bar = (s.progress == Progress::Bar).then(|| {
-            let b = indicatif::ProgressBar::new(n);
-            b.set_style(
-                indicatif::ProgressStyle::with_template(
-                    "RUNN {pos}/{len} cycles [{bar:30}] {per_sec} ETA {eta}",
-                )
-                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-            );
-            b.set_position(start);
-            b
-        });
-        for c in start..n {
-            let w = s.world("RUNN")?;
-            w.step()?;
-            let dt = w.dt();
-            if let Some(w) = &s.world {
-                s.force_means.add(w);
-            }
-            s.state.out_cycle += 1;
-            s.state.out_time += dt;
-            s.cycles_here += 1;
-            let c1 = c + 1;
-            if due(nplot, c1) {
-                let snap = s.snapshot();
-                if let Some(o) = &mut s.outputs {
-                    o.on_plot(&snap)?;
-                }
-                s.extra_on_plot()?;
-            }
-            if due(nprint, c1) {
-                let snap = s.print_snapshot();
-                s.force_means.reset();
-                if let Some(o) = &mut s.outputs {
-                    let row = o.on_print(&snap)?;
-                    if s.progress == Progress::Lines {
-                        eprintln!(
-                            "cycle {} (RUNN {c1}/{n}): time {:e} s, kinetic energy {:e} J, {} contacts, {:.0} cycles/s",
-                            snap.cycle,
-                            snap.time,
-                            row.kinetic_energy,
-                            row.contacts,
-                            row.cycles_per_s
-                        );
-                    }
-                }
-                s.extra_on_print(&snap)?;
-            }
-            if restart_due(nrestart, c1) {
-                s.state.pos.cycle_in_runn = c1;
-                s.state.pos.command_done = false;
-                let name = format!("{}_{c1}", s.state.restart_base);
-                s.write_restart(&name)?;
-                s.force_means.reset();
-            }
-            if let Some(signal) = crate::io::interrupt::pending() {
-                if let Some(b) = &bar {
-                    b.finish_and_clear();
-                }
-                s.state.pos.cycle_in_runn = c1;
-                s.state.pos.command_done = false;
-                let name = format!("{}_{c1}", s.state.restart_base);
-                let restart = s.write_restart(&name)?;
-                let cycle = s.state.out_cycle;
-                s.log(
-                    "RUNN",
-                    &format!(
-                        "interrupted by {} after cycle {cycle}; restart {} written",
-                        crate::io::interrupt::name(signal),
-                        restart.display()
-                    ),
-                )?;
-                return Err(RunError::Interrupted {
-                    signal,
-                    cycle,
-                    restart,
-                });
-            }
-            if let Some(b) = &bar
-                && (c1 % 64 == 0 || c1 == n)
-            {
-                b.set_position(c1);
-            }
-            if s.stop_after_cycles.is_some_and(|k| s.cycles_here >= k) {
-                return Err(RunError::Stopped(s.cycles_here));
-            }
-        }
-        if let Some(b) = bar {
-            b.finish_and_clear();
-        }
-        let w = s.world("RUNN")?;
-        let mut effect = format!(
-            "{n} cycles; {} cycles in all, {} blocks, {} contacts, kinetic energy {:e} J",
-            w.total_cycles(),
-            w.block_count(),
-            w.contact_count(),
-            w.kinetic_energy()
-        );
-        // Blocks that left the elimination limits (facts §4.2 step 7) during this RUNN.
-        if let Some(first) = w.eliminations().get(eliminated_before) {
-            effect += &format!(
-                "; {} blocks eliminated outside the domain limits (the first, block {}, at cycle {}, position {:?})",
-                w.eliminations().len() - eliminated_before,
-                first.block,
-                first.cycle,
-                [first.position.x, first.position.y, first.position.z]
-            );
-        }
+        run_cycles(
+            s,
+            "RUNN",
+            n,
+            [every(&self.nprint), every(&self.nplot), every(&self.nrestart)],
+            None,
+        )?;
+        let effect = format!("{n} cycles; {}", run_summary(s, "RUNN", eliminated_before)?);
         s.log("RUNN", &effect)
     }
     fn validate(&self, cx: &mut Validate<'_>) {
@@ -240,3 +123,194 @@ pub const SPEC: CommandSpec = CommandSpec {
     unparsed: super::Unparsed::KeepsCounts,
     leftover_help: None,
 };
+
+/// The at-rest criteria of REST: the unbalanced-force ratio and the kinetic energy of a print
+/// row (`history.csv`) at or below these, with at least one real contact (a block at the top
+/// of a bounce has no contact force to be unbalanced and almost no kinetic energy, and is not
+/// at rest).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RestLimits {
+    /// Largest unbalanced-force ratio.
+    pub ufr: f64,
+    /// Largest kinetic energy (J).
+    pub kinetic_energy: f64,
+}
+
+impl RestLimits {
+    /// Whether a print row's measures meet both criteria.
+    pub fn reached(&self, m: &crate::io::snapshot::Measures) -> bool {
+        m.contacts > 0
+            && m.unbalanced_force_ratio <= self.ufr
+            && m.kinetic_energy <= self.kinetic_energy
+    }
+}
+
+/// How a [`run_cycles`] ended.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CyclesRun {
+    /// With REST limits: the command's cycle (1-based) and the print row's measures where both
+    /// criteria were first met; `None` when they never were (or without limits).
+    pub reached: Option<(u64, crate::io::snapshot::Measures)>,
+    /// The measures of the last print row checked (with limits).
+    pub last: Option<crate::io::snapshot::Measures>,
+}
+
+/// The cycle loop of RUNN and REST (facts §2 RUNN, §4.2): up to `n` cycles; at the end of
+/// cycle c (0-based in the command) a plot when (c+1) mod NPLOT = 0, a print when (c+1) mod
+/// NPRINT = 0 and the restart `<base>_<c+1>` when (c+1) mod NRESTART = 0, in that order
+/// (`every` = [NPRINT, NPLOT, NRESTART]; 0 means never). With `rest`, each print row's
+/// measures are checked and the loop ends after the first cycle whose row meets them. Resumed
+/// inside the command, it continues at the restart's cycle.
+pub(super) fn run_cycles(
+    s: &mut Session,
+    cmd: &'static str,
+    n: u64,
+    every: [u64; 3],
+    rest: Option<RestLimits>,
+) -> Result<CyclesRun, RunError> {
+    use super::session::Progress;
+    let [nprint, nplot, nrestart] = every;
+    let mut reached = None;
+    let mut last = None;
+        let due = |k: u64, c1: u64| k > 0 && c1.is_multiple_of(k);
+        let start = match s.resume_cycle.take() {
+            Some(c) => c,
+            None => {
+                s.world(cmd)?.begin_run();
+                0
+            }
+        };
+        if let Some(o) = &mut s.outputs {
+            o.restart_rate(s.state.out_cycle);
+        }
+        s.force_means.reset();
+        let bar = (s.progress == Progress::Bar).then(|| {
+            let b = indicatif::ProgressBar::new(n);
+            b.set_style(
+                indicatif::ProgressStyle::with_template(
+                    &format!("{cmd} {{pos}}/{{len}} cycles [{{bar:30}}] {{per_sec}} ETA {{eta}}"),
+                )
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+            );
+            b.set_position(start);
+            b
+        });
+        for c in start..n {
+            let w = s.world(cmd)?;
+            w.step()?;
+            let dt = w.dt();
+            if let Some(w) = &s.world {
+                s.force_means.add(w);
+            }
+            s.state.out_cycle += 1;
+            s.state.out_time += dt;
+            s.cycles_here += 1;
+            let c1 = c + 1;
+            if due(nplot, c1) {
+                let snap = s.snapshot();
+                if let Some(o) = &mut s.outputs {
+                    o.on_plot(&snap)?;
+                }
+                s.extra_on_plot()?;
+            }
+            if due(nprint, c1) {
+                let snap = s.print_snapshot();
+                if let Some(limits) = &rest {
+                    let m = snap.measures();
+                    last = Some(m);
+                    if limits.reached(&m) {
+                        reached = Some((c1, m));
+                    }
+                }
+                s.force_means.reset();
+                if let Some(o) = &mut s.outputs {
+                    let row = o.on_print(&snap)?;
+                    if s.progress == Progress::Lines {
+                        eprintln!(
+                            "cycle {} ({cmd} {c1}/{n}): time {:e} s, kinetic energy {:e} J, {} contacts, {:.0} cycles/s",
+                            snap.cycle,
+                            snap.time,
+                            row.kinetic_energy,
+                            row.contacts,
+                            row.cycles_per_s
+                        );
+                    }
+                }
+                s.extra_on_print(&snap)?;
+            }
+            if restart_due(nrestart, c1) {
+                s.state.pos.cycle_in_runn = c1;
+                s.state.pos.command_done = false;
+                let name = format!("{}_{c1}", s.state.restart_base);
+                s.write_restart(&name)?;
+                s.force_means.reset();
+            }
+            if let Some(signal) = crate::io::interrupt::pending() {
+                if let Some(b) = &bar {
+                    b.finish_and_clear();
+                }
+                s.state.pos.cycle_in_runn = c1;
+                s.state.pos.command_done = false;
+                let name = format!("{}_{c1}", s.state.restart_base);
+                let restart = s.write_restart(&name)?;
+                let cycle = s.state.out_cycle;
+                s.log(
+                    cmd,
+                    &format!(
+                        "interrupted by {} after cycle {cycle}; restart {} written",
+                        crate::io::interrupt::name(signal),
+                        restart.display()
+                    ),
+                )?;
+                return Err(RunError::Interrupted {
+                    signal,
+                    cycle,
+                    restart,
+                });
+            }
+            if let Some(b) = &bar
+                && (c1 % 64 == 0 || c1 == n)
+            {
+                b.set_position(c1);
+            }
+            if s.stop_after_cycles.is_some_and(|k| s.cycles_here >= k) {
+                return Err(RunError::Stopped(s.cycles_here));
+            }
+            if reached.is_some() {
+                break;
+            }
+        }
+        if let Some(b) = bar {
+            b.finish_and_clear();
+        }
+    Ok(CyclesRun { reached, last })
+}
+
+/// The end-of-command summary RUNN and REST log: cycles in all, blocks, contacts, kinetic
+/// energy, and the blocks that left the elimination limits (facts §4.2 step 7) since
+/// `eliminated_before`.
+pub(super) fn run_summary(
+    s: &mut Session,
+    cmd: &'static str,
+    eliminated_before: usize,
+) -> Result<String, RunError> {
+        let w = s.world(cmd)?;
+        let mut effect = format!(
+            "{} cycles in all, {} blocks, {} contacts, kinetic energy {:e} J",
+            w.total_cycles(),
+            w.block_count(),
+            w.contact_count(),
+            w.kinetic_energy()
+        );
+        // Blocks that left the elimination limits (facts §4.2 step 7) during this RUNN.
+        if let Some(first) = w.eliminations().get(eliminated_before) {
+            effect += &format!(
+                "; {} blocks eliminated outside the domain limits (the first, block {}, at cycle {}, position {:?})",
+                w.eliminations().len() - eliminated_before,
+                first.block,
+                first.cycle,
+                [first.position.x, first.position.y, first.position.z]
+            );
+        }
+        Ok(effect)
+}

@@ -1,7 +1,7 @@
 //! The direct shear test's curve (thesis §3.2, Fig. 3.9): `OUT/shear.csv` from `OUT/masters.csv`.
 //!
 //! Columns `cycle,time,shear_displacement,shear_stress,normal_stress` and, from issue 15 on,
-//! `ring_uplift,normal_stress_total,largest_contact_share`:
+//! `ring_uplift,normal_stress_total,largest_contact_share,shear_stress_total`:
 //! - the shear displacement is the moving (lower) box's x displacement since the first row;
 //! - the shear stress is the x resultant of the contacts on the held (upper) ring over the area;
 //! - the normal stress is the z resultant of the contacts on the loading plate over the area
@@ -14,7 +14,9 @@
 //!   stress in the shear decks, is left out);
 //! - the largest contact share is |x force of the ring's largest single contact| / |ring x
 //!   force| at the print cycle (`shear-contacts.csv`, the law's per-point forces), empty when
-//!   the run wrote no `shear-contacts.csv`.
+//!   the run wrote no `shear-contacts.csv`;
+//! - the total shear stress is the x resultant of the contacts on the whole upper half, ring
+//!   plus plate, over the area (a plate with friction holds the sample horizontally too).
 //!
 //! The resultants are the print-interval means of `masters.csv` (`fx_mean`, `fz_mean`: what the
 //! laboratory's load cells read), or the values at the print cycle in an older file without them.
@@ -82,6 +84,8 @@ pub struct ShearRow {
     pub normal_stress_total: f64,
     /// The largest single contact's share of the ring's x force, if known.
     pub largest_contact_share: Option<f64>,
+    /// Ring plus plate x resultant over the area (Pa).
+    pub shear_stress_total: f64,
 }
 
 /// Reads `masters.csv` of a run folder and writes `shear.csv`; returns the rows.
@@ -101,8 +105,15 @@ pub fn write_shear_csv(out: &Path, b: &ShearBox) -> std::io::Result<Vec<ShearRow
         (Ok(a), Ok(b)) => (a, b),
         _ => (col("fx")?, col("fz")?),
     };
-    // cycle -> (time, x of moving, fx of held, fz of plate, fz of held)
-    type Row = (f64, Option<f64>, Option<f64>, Option<f64>, Option<f64>);
+    // cycle -> (time, x of moving, fx of held, fz of plate, fz of held, fx of plate)
+    type Row = (
+        f64,
+        Option<f64>,
+        Option<f64>,
+        Option<f64>,
+        Option<f64>,
+        Option<f64>,
+    );
     let mut rows: BTreeMap<u64, Row> = BTreeMap::new();
     for (k, l) in lines.enumerate() {
         let c: Vec<&str> = l.split(',').collect();
@@ -119,7 +130,7 @@ pub fn write_shear_csv(out: &Path, b: &ShearBox) -> std::io::Result<Vec<ShearRow
         let m = num(mi)? as usize;
         let e = rows
             .entry(cycle)
-            .or_insert((num(ti)?, None, None, None, None));
+            .or_insert((num(ti)?, None, None, None, None, None));
         if m == b.moving {
             e.1 = Some(num(xi)?);
         }
@@ -129,6 +140,7 @@ pub fn write_shear_csv(out: &Path, b: &ShearBox) -> std::io::Result<Vec<ShearRow
         }
         if Some(m) == b.plate {
             e.3 = Some(num(fzi)?);
+            e.5 = Some(num(fxi)?);
         }
     }
     let seen: std::collections::BTreeSet<usize> = text
@@ -173,11 +185,12 @@ pub fn write_shear_csv(out: &Path, b: &ShearBox) -> std::io::Result<Vec<ShearRow
             "ring_uplift",
             "normal_stress_total",
             "largest_contact_share",
+            "shear_stress_total",
         ],
     )?;
     let mut x0 = None;
     let mut result = Vec::new();
-    for (cycle, (time, x, fx, fz, ring_fz)) in rows {
+    for (cycle, (time, x, fx, fz, ring_fz, plate_fx)) in rows {
         let (Some(x), Some(fx)) = (x, fx) else {
             continue;
         };
@@ -193,6 +206,7 @@ pub fn write_shear_csv(out: &Path, b: &ShearBox) -> std::io::Result<Vec<ShearRow
             ring_uplift,
             normal_stress_total: normal_stress + ring_uplift,
             largest_contact_share: shares.get(&cycle).copied(),
+            shear_stress_total: (fx + plate_fx.unwrap_or(0.0)) / b.area,
         };
         csv.append(&[
             Value::from(r.cycle),
@@ -203,6 +217,7 @@ pub fn write_shear_csv(out: &Path, b: &ShearBox) -> std::io::Result<Vec<ShearRow
             Value::from(r.ring_uplift),
             Value::from(r.normal_stress_total),
             r.largest_contact_share.map_or(Value::Empty, Value::from),
+            Value::from(r.shear_stress_total),
         ])?;
         result.push(r);
     }
