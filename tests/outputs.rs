@@ -121,6 +121,7 @@ fn write_run(out: &Path) {
             keep_series: false,
         },
         track: vec![1],
+        shear_held: None,
     };
     let mut o = RunOutputs::create(out, &opts, 0).unwrap();
     o.log()

@@ -618,7 +618,7 @@ fn rest_runs_until_at_rest_or_fails() {
         .and_then(|t| t.split(' ').next())
         .and_then(|t| t.parse().ok())
         .unwrap();
-    assert!(n > 100 && n < 50000 && n % 100 == 0, "{n}");
+    assert!(n > 100 && n < 50000 && n.is_multiple_of(100), "{n}");
     assert!(w.contact_count() > 0);
     assert_eq!(w.total_cycles(), n);
     let hist = std::fs::read_to_string(r.dir.path().join("out/history.csv")).unwrap();

@@ -262,6 +262,33 @@ fn ring_uplift_and_largest_contact_share_are_reported() {
             .filter(|f| f[mi] == "1")
             .map(|f| (f[ci].parse().unwrap(), f[fzi].parse().unwrap()))
             .collect();
+        // shear-contacts.csv's sum of the ring's per-contact x forces is the ring's x resultant
+        // at the print cycle (masters.csv fx), up to the order of summation.
+        let fxi = col("fx");
+        let ring_fx: std::collections::BTreeMap<u64, f64> = masters
+            .lines()
+            .skip(1)
+            .map(|l| l.split(',').collect::<Vec<_>>())
+            .filter(|f| f[mi] == "1")
+            .map(|f| (f[ci].parse().unwrap(), f[fxi].parse().unwrap()))
+            .collect();
+        let contacts = std::fs::read_to_string(r.out.join("shear-contacts.csv")).unwrap();
+        let mut checked = 0;
+        for l in contacts.lines().skip(1) {
+            let f: Vec<f64> = l.split(',').map(|v| v.parse().unwrap()).collect();
+            let want = ring_fx[&(f[0] as u64)];
+            assert!(
+                (f[4] - want).abs() <= 1e-9 * want.abs().max(1.0),
+                "cycle {}: contacts sum {} vs masters.csv fx {want}",
+                f[0],
+                f[4]
+            );
+            if f[4] != 0.0 {
+                assert!((f[5].abs() - f[4].abs() * f[6]).abs() <= 1e-9 * f[5].abs().max(1.0));
+            }
+            checked += 1;
+        }
+        assert!(checked >= 30);
         let mut worst_share: f64 = 0.0;
         let mut uplift_at_peak = 0.0;
         let p = peak(r);
