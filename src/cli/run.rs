@@ -301,7 +301,7 @@ pub fn shear_plot(out: &Path) -> anyhow::Result<()> {
 /// Prints what tells whether the peak is the sample's strength (docs/shearbox.md): at the
 /// largest shear stress while shearing, the plate's and the total normal stress, the ring
 /// uplift, τ/σ for both, the largest single contact's share; the largest share over the
-/// shearing rows; and, from `history.csv`, the unbalanced-force ratio and kinetic energy at the
+/// shearing rows above half that stress; and, from `history.csv`, the unbalanced-force ratio and kinetic energy at the
 /// last print row before shearing starts.
 fn shear_report(
     out: &Path,
@@ -332,12 +332,15 @@ fn shear_report(
         if let Some(s) = share {
             println!("largest_contact_share_at_peak: {s:.3}");
         }
+        // Over the shearing rows that carry at least half the largest shear stress (the share
+        // of a small force says little).
         let worst = extra
             .iter()
-            .filter(|e| e.0 > 0.0)
-            .filter_map(|e| e.3)
+            .zip(pts)
+            .filter(|(e, p)| e.0 > 0.0 && p.1 >= 0.5 * tau)
+            .filter_map(|(e, _)| e.3)
             .fold(0.0f64, f64::max);
-        println!("largest_contact_share_max_while_shearing: {worst:.3}");
+        println!("largest_contact_share_max_above_half_peak: {worst:.3}");
         // The upper half's whole horizontal reaction (ring + plate), its own peak.
         let peak_total = extra
             .iter()
