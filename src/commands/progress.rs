@@ -5,15 +5,17 @@
 //! few significant digits; the files keep full precision.
 
 use super::registry::Listing;
+use super::rest::Rest;
 use super::runn::Runn;
 use std::time::{Duration, Instant};
 
-/// One RUNN of the deck.
+/// One command of the deck that runs cycles (RUNN, or REST with its most cycles).
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct RunnAt {
     stage: usize,
     command: usize,
     cycles: u64,
+    name: &'static str,
 }
 
 /// The deck's stages and RUNNs, and the clock of the cycles run.
@@ -33,7 +35,7 @@ pub struct DeckProgress {
 /// Where the deck is, for one progress line.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Where {
-    /// `stage 1/2, RUNN 1/3`.
+    /// `stage 1/2, RUNN 1/3` (REST counts as a RUNN of its most cycles).
     pub label: String,
     /// Deck cycles done.
     pub done: u64,
@@ -51,11 +53,17 @@ impl DeckProgress {
         let mut runns = Vec::new();
         for (si, st) in listing.stages.iter().enumerate() {
             for (ci, node) in st.commands.iter().enumerate() {
-                if let Some(r) = node.get::<Runn>() {
+                let cycles = match (node.get::<Runn>(), node.get::<Rest>()) {
+                    (Some(r), _) => Some(r.ncycle.value),
+                    (_, Some(r)) => Some(r.ncycle.value),
+                    _ => None,
+                };
+                if let Some(c) = cycles {
                     runns.push(RunnAt {
                         stage: si,
                         command: ci,
-                        cycles: r.ncycle.value.max(0) as u64,
+                        cycles: c.max(0) as u64,
+                        name: node.name(),
                     });
                 }
             }
@@ -100,9 +108,10 @@ impl DeckProgress {
             .map(|r| Duration::from_secs_f64((total - done) as f64 / r));
         Where {
             label: format!(
-                "stage {}/{}, RUNN {}/{}",
+                "stage {}/{}, {} {}/{}",
                 stage + 1,
                 self.stages.max(stage + 1),
+                self.runns.get(self.current).map_or("RUNN", |r| r.name),
                 (self.current + 1).min(self.runns.len().max(1)),
                 self.runns.len().max(1)
             ),

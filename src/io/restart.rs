@@ -32,7 +32,9 @@ pub const MAGIC: &[u8; 8] = b"BLOKS3DR";
 ///
 /// Version 3 (issue 16) appends the model extensions to the world (the HRTZ, WEAR and PLST
 /// tables, the wear work of the surfaces, the work totals and each pair slot's plastic
-/// overlap; docs/mechanisms.md). A version-1 or 2 payload is read with no mechanisms: the
+/// overlap; docs/mechanisms.md), and names the tilt BC (`BcLaw::Tilt`, issue 15, appended
+/// after `Pressure`, no state; `MasterControl::no_spin` is rebuilt from the BCs every cycle).
+/// A version-1 or 2 payload is read with no mechanisms: the
 /// world's decoder asks [`decoding_version`] which layout it reads.
 pub const FORMAT_VERSION: u32 = 3;
 /// The restart format versions this build reads.
