@@ -1,4 +1,4 @@
-//! Every deck command: a valid record in the original's layout (C source facts §2, thesis
+//! Every deck command: a valid record in the original's layout (C source deck-format.md, thesis
 //! appendix A) and a malformed one whose message names line, column, command and field. Also:
 //! several errors in one run, dialects, refused commands, the shear-box listing, `check` exit codes.
 

@@ -1,4 +1,4 @@
-//! Master blocks and their boundary conditions (facts §2 GENM/MBLK, §4.4; docs/loading.md), each
+//! Master blocks and their boundary conditions (deck-format.md GENM/MBLK, §4.4; docs/loading.md), each
 //! effect on a small system. Exact expectations come from the definitions in those sources.
 
 use bloks3d::engine::bc::{interpolate, parse_history_csv, pulse_shape};
@@ -75,7 +75,7 @@ fn lock(node: i64, dt: f64) -> MasterBc {
     MasterBc::legacy(1, 0, node, d, 0.0, 0.0, None, dt).expect("lock")
 }
 
-/// facts §2 GENM: centroid = mass-weighted mean of the slave centroids; mass = Σ; inertia by
+/// deck-format.md GENM: centroid = mass-weighted mean of the slave centroids; mass = Σ; inertia by
 /// the parallel-axis theorem. Unequal cubes make the weighting visible.
 #[test]
 fn master_mass_centroid_and_inertia() {
@@ -103,7 +103,7 @@ fn master_mass_centroid_and_inertia() {
     assert!(w.blocks().iter().all(|b| b.master == Some(m)));
 }
 
-/// facts §4.4: a whole-body translation BC (ftype 0) moves every slave by speed·DT per step for
+/// engine.md §4.4: a whole-body translation BC (ftype 0) moves every slave by speed·DT per step for
 /// exactly nsteps = trunc(value/(speed·DT)) steps (a master BC runs nsteps steps, not nsteps+1),
 /// with no response to gravity, then the master stays put with zero velocity.
 #[test]
@@ -141,7 +141,7 @@ fn whole_body_translation_runs_exactly_nsteps() {
     assert!((disp.x - n as f64 * speed * dt).abs() < 1e-12);
 }
 
-/// facts §4.4: without a whole-body BC, a DOF with a value-0 BC is locked even under a force
+/// engine.md §4.4: without a whole-body BC, a DOF with a value-0 BC is locked even under a force
 /// (gravity along it), and a DOF without a BC falls freely: with the first-step halving,
 /// z = z0 − ½ g t² exactly as for a free block (Eq. 2.15–2.17).
 #[test]
@@ -180,7 +180,7 @@ fn locked_dof_holds_and_free_dof_falls() {
     assert!((d - want).norm() < 1e-9 * want.norm(), "{d:?} vs {want:?}");
 }
 
-/// facts §4.4: a DOF BC with a speed runs nsteps steps, then locks its DOF ("the DOF stays fixed
+/// engine.md §4.4: a DOF BC with a speed runs nsteps steps, then locks its DOF ("the DOF stays fixed
 /// from then on") although gravity pulls along it.
 #[test]
 fn dof_bc_locks_after_nsteps() {
@@ -210,7 +210,7 @@ fn dof_bc_locks_after_nsteps() {
     assert_eq!(w.master_report(m).unwrap().velocity.z, 0.0);
 }
 
-/// facts §4.4 / §2: a sine BC (ftype 1) moves by value·(sin 2πf(k+1)DT − sin 2πf·k·DT) per step,
+/// engine.md §4.4 / §2: a sine BC (ftype 1) moves by value·(sin 2πf(k+1)DT − sin 2πf·k·DT) per step,
 /// so the displacement after k steps is value·sin 2πf·k·DT, for trunc(duration/DT) steps.
 #[test]
 fn sine_bc_displacement_follows_the_sine() {
@@ -233,8 +233,8 @@ fn sine_bc_displacement_follows_the_sine() {
     assert!(worst < 1e-12, "worst {worst}");
 }
 
-/// Constant force BC (bctype 2 ftype 0, facts §2): on a free DOF it accelerates the master as
-/// F/M: v after n steps = (n − ½)·F/M·DT with the first-step halving (facts §4.3).
+/// Constant force BC (bctype 2 ftype 0, deck-format.md): on a free DOF it accelerates the master as
+/// F/M: v after n steps = (n − ½)·F/M·DT with the first-step halving (engine.md §4.3).
 #[test]
 fn constant_force_accelerates_as_f_over_m() {
     let mut w = world(G, 1e7, 0.1, 0.0, 0.0);
@@ -335,7 +335,7 @@ fn tabulated_history_matches_linear_interpolation() {
     );
 }
 
-/// facts §4.4: a whole-body rotation BC turns slave centroids and orientations about the master
+/// engine.md §4.4: a whole-body rotation BC turns slave centroids and orientations about the master
 /// centroid by the rotation vector dsm·d per step, with angular velocity dsm·d/DT.
 #[test]
 fn rotation_bc_turns_slaves_about_the_master_centroid() {
@@ -368,7 +368,7 @@ fn rotation_bc_turns_slaves_about_the_master_centroid() {
     }
 }
 
-/// Slaves of one master never contact each other (facts §4.4: the original skips them), even
+/// Slaves of one master never contact each other (engine.md §4.4: the original skips them), even
 /// when they overlap; a deformable master is refused.
 #[test]
 fn slaves_do_not_contact_and_deformable_is_refused() {
@@ -522,7 +522,7 @@ use bloks3d::shape::library::{Library, MasterPrototype, MasterSlave};
 const T: f64 = 0.01;
 
 /// A box slave with the corner numbering, faces and neighbours of the cube prototype (so the
-/// original's topology lookup by slavetype, facts §3.3, finds identical topology).
+/// original's topology lookup by slavetype, shapes.md §1, finds identical topology).
 fn plate(cube: &Polyhedron, lo: Vec3, hi: Vec3) -> Polyhedron {
     let c = (lo + hi) * 0.5;
     let h = (hi - lo) * 0.5;
@@ -630,7 +630,7 @@ fn shear_box_library(cube_lib: &Library) -> Library {
 }
 
 /// libraries/shearbox.lib is the library the shear box decks use: it reads back with the
-/// library reader (the original's layout, facts §3.1–3.2) to the geometry of thesis §3.2.1, and
+/// library reader (the original's layout, shapes.md §1) to the geometry of thesis §3.2.1, and
 /// equals what `shear_box_library` writes (regenerate with `BLESS=1 cargo test --test
 /// engine_masters shearbox`).
 #[test]
@@ -713,7 +713,7 @@ fn shearbox_library_matches_thesis_geometry() {
 
 /// The shear box of libraries/shearbox.lib (scaled 0.25) with 72 random stones: compacted
 /// (friction 0, g = 50 m/s², thesis §3.2.3/§6.1), topped (EHBK), loaded through the plate by the
-/// servo (bctype 10, 60 kPa) and sheared by moving the lower box 5 mm at 0.05 m/s (facts §4.4
+/// servo (bctype 10, 60 kPa) and sheared by moving the lower box 5 mm at 0.05 m/s (engine.md §4.4
 /// DOF BC). The ring's resultant x force is the shear resistance.
 ///
 /// Ignored, work in progress: the shear goes through the sample (peak ring |Fx| ≈ 170–270 N

@@ -83,7 +83,7 @@ fn centre(s: &Setup) -> f64 {
 }
 
 /// Free fall from rest: with the original's first-step halving the leapfrog gives
-/// z = z0 − ½·g·t² exactly at every step (Eq. 2.15–2.17, facts §4.3).
+/// z = z0 − ½·g·t² exactly at every step (Eq. 2.15–2.17, engine.md §4.3).
 #[test]
 fn free_fall_matches_half_g_t_squared() {
     let s = Setup::default();
@@ -108,7 +108,7 @@ fn free_fall_matches_half_g_t_squared() {
 }
 
 /// Equilibrium overlap of a cube resting on its four corners with the original's law:
-/// 4·(kn·d + K1·d^POWER2) = m·g (facts §4.7). POWER2 = 1: d = m·g / (4·(kn + K1)).
+/// 4·(kn·d + K1·d^POWER2) = m·g (engine.md §4.7). POWER2 = 1: d = m·g / (4·(kn + K1)).
 fn rest_overlap(w: &World, m: f64, g: f64) -> f64 {
     let p = w.pairs().props[0];
     m * g / (4.0 * (p.kn + p.k1))
@@ -180,7 +180,7 @@ fn incline(
 /// shear spring overshoots during the first steps and the block may creep by a fraction of its
 /// elastic displacement m·g·sin ψ/ks before it locks; after 1 s it must not move at all. Just
 /// below, at φ = 39.9°, the same block keeps sliding. Contact dashpots are off: the original's
-/// shear dashpot adds up to 1% of the shear force to a slipping contact (facts §4.7), which
+/// shear dashpot adds up to 1% of the shear force to a slipping contact (engine.md §4.7), which
 /// would lock the φ = 39.9° block. Global damping (GLDGRT 0.5, which leaves friction alone)
 /// settles the normal rattling of the suddenly loaded stable block; the sliding one runs
 /// undamped.
@@ -448,7 +448,7 @@ fn intermediate_axis_flips_others_stable() {
     }
 }
 
-/// A master block of two cubes side by side (facts §4.4 body model) resting on a plane stays at
+/// A master block of two cubes side by side (engine.md §4.4 body model) resting on a plane stays at
 /// rest at the static overlap of its eight corners: 8·(kn + K1)·d = m·g.
 #[test]
 fn master_of_two_cubes_rests_on_plane() {

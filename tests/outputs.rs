@@ -391,7 +391,7 @@ fn run_folder_and_plots() {
 
 /// Issue 8 end to end: a quick deck run with `--legacy --matlab` leaves a `.pvd` series that
 /// meshio loads with one polyhedron cell per live block, the original's output and plot files
-/// and the appendix C inputs that their readers parse (facts §5.1–5.2, appendix C.1/C.3), the
+/// and the appendix C inputs that their readers parse (outputs.md (the original's files), appendix C.1/C.3), the
 /// run log with its thermo table, the histories, and the plots of `bloks3d plot`.
 #[test]
 fn quick_deck_run_leaves_every_output() {

@@ -1,4 +1,4 @@
-//! Each command's effect on a small system, run through the interpreter (facts §2, issue 4
+//! Each command's effect on a small system, run through the interpreter (deck-format.md, issue 4
 //! "Done when": a copied block is where CBLK put it, EHBK removes exactly the blocks with a
 //! corner above the height, EBND removes the plane, AFRC's force shows in the block's
 //! acceleration from the given cycle, ZVEL zeroes velocities, ...).
@@ -77,7 +77,7 @@ fn c(s: &str) -> String {
     s.to_string()
 }
 
-/// CBLK (facts §2): copies appended after the last slot, shifted by (dx, dy, dz), same mass and
+/// CBLK (deck-format.md): copies appended after the last slot, shifted by (dx, dy, dz), same mass and
 /// shape, zero velocity; `<base>_0` written.
 #[test]
 fn cblk_copy_is_where_cblk_put_it() {
@@ -102,7 +102,7 @@ fn cblk_copy_is_where_cblk_put_it() {
     assert!(r.dir.path().join("out/t_0").is_file());
 }
 
-/// EHBK 2005 form (facts §2): deletes exactly the individual blocks with any corner at z ≥ h.
+/// EHBK 2005 form (deck-format.md): deletes exactly the individual blocks with any corner at z ≥ h.
 #[test]
 fn ehbk_removes_exactly_the_blocks_with_a_corner_above_the_height() {
     // Cubes of half-size 0.025: tops at 0.225, 0.325, 0.425.
@@ -116,7 +116,7 @@ fn ehbk_removes_exactly_the_blocks_with_a_corner_above_the_height() {
     assert_eq!(alive, vec![true, false, false]);
 }
 
-/// EHBK later form with a direction line (x) and EBKR (facts §2, liwei).
+/// EHBK later form with a direction line (x) and EBKR (deck-format.md, liwei).
 #[test]
 fn ehbk_direction_and_ebkr_box() {
     let r = run(&[
@@ -139,7 +139,7 @@ fn ehbk_direction_and_ebkr_box() {
     assert_eq!(alive, vec![true, true, false, false]);
 }
 
-/// EBND (facts §2): the plane is gone, and a cube overlapping it gets no contact.
+/// EBND (deck-format.md): the plane is gone, and a cube overlapping it gets no contact.
 #[test]
 fn ebnd_removes_the_plane() {
     let body = |ebnd: bool| {
@@ -163,7 +163,7 @@ fn ebnd_removes_the_plane() {
     assert_eq!(w.contact_count(), 0);
 }
 
-/// AFRC (facts §2, §4.3): the force is added at the given cycle of a RUNN and shows in the
+/// AFRC (deck-format.md, §4.3): the force is added at the given cycle of a RUNN and shows in the
 /// velocity from then on: Δvx = DT·Fx/m per cycle (GLDGRT 0: AA1 = AA2 = 1), zero before.
 #[test]
 fn afrc_force_shows_in_the_acceleration_from_the_given_cycle() {
@@ -201,7 +201,7 @@ fn afrc_force_shows_in_the_acceleration_from_the_given_cycle() {
     assert_eq!(w.blocks()[0].const_force.x, 2.0);
 }
 
-/// ZVEL (facts §2): every velocity zero after a fall.
+/// ZVEL (deck-format.md): every velocity zero after a fall.
 #[test]
 fn zvel_zeroes_velocities() {
     let r = run(&[
@@ -218,7 +218,7 @@ fn zvel_zeroes_velocities() {
     }
 }
 
-/// Elimination (facts §4.2 step 7): a cube with nothing under it falls below the elimination
+/// Elimination (engine.md §4.2 step 7): a cube with nothing under it falls below the elimination
 /// limit (half a cell inside the domain: z < 0.025 here, reached after 0.075 m of fall,
 /// √(2·0.075/9.81) ≈ 0.12 s) and is eliminated; RUNN's run.log line says how many blocks went,
 /// which one first, when and where. The cube at z = 0.9 is still inside after 0.2 s.
@@ -246,7 +246,7 @@ fn runn_logs_blocks_eliminated_outside_the_domain() {
     );
 }
 
-/// GENB LIBRARY (facts §2): sizes from the INIT gradation (a cube of size s has volume s³),
+/// GENB LIBRARY (deck-format.md): sizes from the INIT gradation (a cube of size s has volume s³),
 /// the same seed gives the same blocks, another seed others.
 #[test]
 fn genb_library_is_seeded_and_follows_the_gradation() {
@@ -276,7 +276,7 @@ fn genb_library_is_seeded_and_follows_the_gradation() {
 }
 
 /// CHNG GRAVITY resets every constant force to m·g; CHNG CONTACTPROP on pair (0,0) scales DT by
-/// √(kn_old/kn_new) (facts §2 CHNG); AMAT adds a material with ρ = γ/|g| and its pair row.
+/// √(kn_old/kn_new) (deck-format.md CHNG); AMAT adds a material with ρ = γ/|g| and its pair row.
 #[test]
 fn chng_and_amat_change_what_they_say() {
     let r = run(&[
@@ -307,7 +307,7 @@ fn chng_and_amat_change_what_they_say() {
     assert_eq!(b.material, 1);
 }
 
-/// MBND (facts §2, §4.2 step 5): new BCs move the plane by speed·DT per cycle; SKCT skips the
+/// MBND (deck-format.md, §4.2 step 5): new BCs move the plane by speed·DT per cycle; SKCT skips the
 /// contacts of a material pair.
 #[test]
 fn mbnd_moves_the_plane_and_skct_skips_contacts() {
@@ -366,9 +366,9 @@ fn rrst_reads_what_an_earlier_stage_wrote() {
     assert_eq!(w.total_cycles(), 7);
 }
 
-/// GENM LIBRARY (facts §2 GENM): the loading plate of libraries/shearbox-poly12.lib becomes a
+/// GENM LIBRARY (deck-format.md GENM): the loading plate of libraries/shearbox-poly12.lib becomes a
 /// master with its slave; MBLK then moves its x DOF at 0.5 m/s with y and z locked, so after
-/// n cycles it has moved n·0.5·DT in x and not at all in z (facts §4.4, docs/loading.md).
+/// n cycles it has moved n·0.5·DT in x and not at all in z (engine.md §4.4, docs/loading.md).
 #[test]
 fn genm_library_master_moves_by_its_mblk_bc() {
     let r = run_lib(
@@ -416,7 +416,7 @@ fn prisms(h: f64, at: &[(f64, f64, f64)]) -> String {
     out
 }
 
-/// CNFG PROBLEMDIMENSION 2D (facts §4.8): generated blocks get y = 1 and corners at y = ±0.01,
+/// CNFG PROBLEMDIMENSION 2D (engine.md §4.8): generated blocks get y = 1 and corners at y = ±0.01,
 /// and they keep y and their x/z rotation fixed while falling.
 #[test]
 fn cnfg_2d_blocks_stay_in_the_x_z_plane() {

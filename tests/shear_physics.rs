@@ -3,7 +3,7 @@
 //! (CTDGRT > 0). Each test names the equation it checks.
 //!
 //! The production law's shear dashpot adds along the slip velocity up to 1% of a slipping
-//! point's shear force (facts §4.7: capped at 0.01·|Fs_i| when slipped). At the sliding speeds
+//! point's shear force (engine.md §4.7: capped at 0.01·|Fs_i| when slipped). At the sliding speeds
 //! used here the cap binds, so a sliding contact resists with μN·(1 + 0.01); that factor is
 //! part of the equations below, and the plain μN is checked with CTDGRT = 0.
 
@@ -11,7 +11,7 @@ use bloks3d::engine::{BlockSpec, ContactSpec, InitParams, MasterControl, Materia
 use bloks3d::geom::{Polyhedron, Vec3};
 use nalgebra::UnitQuaternion;
 
-/// The slipping shear dashpot's cap, as a fraction of the point's shear force (facts §4.7).
+/// The slipping shear dashpot's cap, as a fraction of the point's shear force (engine.md §4.7).
 const SLIP_DASHPOT: f64 = 0.01;
 const G: f64 = 9.81;
 const RHO: f64 = 2600.0;
@@ -64,7 +64,7 @@ fn driven(v: Vec3, w: Vec3) -> MasterControl {
 /// master driven at `v` in +x, free in z and held against rotation (as the shear box's lower
 /// half is driven). Horizontal equilibrium of the driven block: the master's reaction (its
 /// contact force) is F = μN with N = m·g (Coulomb's law, the cap Fs ≤ Fns·tan φ of Eq. 2.10),
-/// plus the production law's slipping shear dashpot, at most 0.01·μN (facts §4.7). Returns
+/// plus the production law's slipping shear dashpot, at most 0.01·μN (engine.md §4.7). Returns
 /// (F / μN, vertical reaction / m·g), averaged over 1 s of steady sliding.
 fn driven_ratio(ctdgrt: f64, v: f64) -> (f64, f64) {
     let mu = 0.5;
@@ -190,7 +190,7 @@ fn incline_sliding_acceleration_is_the_originals_2_3308_with_dashpots() {
 }
 
 /// Normal impact of a cube falling flat onto a plane at 1 m/s with the production law: per
-/// point Fn = (kn + K1)·x − clamp(AA3·ẋn, ±0.9·(kn + K1)·x) (facts §4.7), four corners, so the
+/// point Fn = (kn + K1)·x − clamp(AA3·ẋn, ±0.9·(kn + K1)·x) (engine.md §4.7), four corners, so the
 /// cube obeys m·ẍ = −K·x − clamp(C·ẋ, −0.9·K·x, 0.9·K·x) with K = 4(kn + K1), C = 4·AA3 and x
 /// the overlap. That equation, integrated here by RK4 with 10⁵ steps, gives the reference
 /// restitution e = −ẋ(t_c)/ẋ(0) and contact duration t_c (contact ends at x = 0; the tension
@@ -342,7 +342,7 @@ fn stuck_pair_turned(axis: Vec3, theta: f64) -> (Vec3, Vec3, f64, f64, UnitQuate
 }
 
 /// Objectivity of the incremental shear force (Eq. 2.9–2.10 with the old force projected onto
-/// the new common plane, facts §4.7): a pair that turns rigidly by 30° about a horizontal axis
+/// the new common plane, engine.md §4.7): a pair that turns rigidly by 30° about a horizontal axis
 /// has no relative motion, so its shear force must turn with it, Fs = R·Fs0 (within 1% of
 /// |Fs0|), stay in the common plane, keep its magnitude, and the normal force Fns must not
 /// change (within 0.1%).
@@ -363,7 +363,7 @@ fn stuck_pair_turned_rigidly_keeps_its_shear_force() {
     assert!(((fn1 - fn0) / fn0).abs() < 1e-3, "Fns {fn0} → {fn1}");
 }
 
-/// The same law has no spin correction about the normal (the original's, facts §4.7: only the
+/// The same law has no spin correction about the normal (the original's, engine.md §4.7: only the
 /// normal component is removed): a stuck pair twisted rigidly by 30° about its normal keeps its
 /// shear force fixed in space (to 1e-4 of |Fs0|), so it turns by −30° relative to the pair. Pinned here
 /// and stated in docs/differences-from-bloks3d.md; it matters only for pairs that spin together.
@@ -382,7 +382,7 @@ fn stuck_pair_twisted_about_its_normal_keeps_the_shear_force_fixed_in_space() {
 /// BC (bctype 14, direction z) it turns under its moments about horizontal axes: it tips over
 /// the edge towards +x (the weight's moment about the edge, M_y > 0, Euler's I·ω̇ = M, so
 /// ω_y > 0), and never spins about z (ω_z = 0 exactly, while friction acts at the contact).
-/// Without the BC (the original's master without a whole-body BC, facts §4.4) it stays level.
+/// Without the BC (the original's master without a whole-body BC, engine.md §4.4) it stays level.
 #[test]
 fn a_plate_with_the_tilt_bc_tips_about_horizontal_axes_only() {
     use bloks3d::engine::bc::MasterBc;

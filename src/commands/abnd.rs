@@ -1,4 +1,4 @@
-//! ABND: add boundary planes. Layout (C source facts §2 ABND): `n` (line); per boundary one group
+//! ABND: add boundary planes. Layout (C source deck-format.md ABND): `n` (line); per boundary one group
 //! `mattype px py pz nx ny nz nbc`, then nbc × `ftype dx dy dz value speed [duration]`, then the
 //! discard. The appendix's `1 / point / normal / 0` is material 1, a point, a normal, nbc 0.
 
@@ -70,7 +70,7 @@ fn parse(r: &mut Reader<'_>, _cx: &ParseCx<'_>) -> PResult<Box<dyn Command>> {
     Ok(Box::new(Abnd { boundaries }))
 }
 
-/// The engine's plane BCs from boundary BC records (facts §2 ABND; the rule itself is
+/// The engine's plane BCs from boundary BC records (deck-format.md ABND; the rule itself is
 /// [`crate::engine::PlaneBc::from_record`]): ftype 0 moves speed·DT·d per step for
 /// nsteps = trunc(value/(speed·DT)), ftype 1 is a sine of amplitude `value` and frequency
 /// `speed` for nsteps = trunc(duration/DT). The original's out-of-bounds write that zeroes the
@@ -97,7 +97,7 @@ pub fn plane_bcs(
 }
 
 impl Command for Abnd {
-    /// Adds infinite planes with their whole-boundary translations (facts §2 ABND).
+    /// Adds infinite planes with their whole-boundary translations (deck-format.md ABND).
     fn apply(&self, s: &mut Session) -> Result<(), RunError> {
         let cap = s.state.capacity.2;
         let w = s.world("ABND")?;

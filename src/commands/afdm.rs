@@ -47,7 +47,7 @@ fn parse(r: &mut Reader<'_>, _cx: &ParseCx<'_>) -> PResult<Box<dyn Command>> {
 }
 
 impl Command for Afdm {
-    /// At each record's cycle (within a RUNN) the block's constant force is replaced (facts §2
+    /// At each record's cycle (within a RUNN) the block's constant force is replaced (deck-format.md
     /// AFDM).
     fn apply(&self, s: &mut Session) -> Result<(), RunError> {
         let n = s.world("AFDM")?.blocks().len();

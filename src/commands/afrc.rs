@@ -39,7 +39,7 @@ fn parse(r: &mut Reader<'_>, _cx: &ParseCx<'_>) -> PResult<Box<dyn Command>> {
 impl Command for Afrc {
     /// At the given cycle of a RUNN the vector is added permanently to the block's constant
     /// force or moment. The original keeps one request and never clears it, so a new AFRC
-    /// replaces the pending one and a later RUNN reaching the cycle adds it again (facts §2).
+    /// replaces the pending one and a later RUNN reaching the cycle adds it again (deck-format.md).
     fn apply(&self, s: &mut Session) -> Result<(), RunError> {
         let w = s.world("AFRC")?;
         let block = Session::index("AFRC", "block", self.block.value, w.blocks().len())?;

@@ -61,7 +61,7 @@ fn parse(r: &mut Reader<'_>, _cx: &ParseCx<'_>) -> PResult<Box<dyn Command>> {
 
 impl Command for Ahfdm {
     /// From each record's cycle on, the block's constant force is d·(F0 + A(1 − cos 2πf(c −
-    /// cycle)DT)) (facts §2 AHFDM).
+    /// cycle)DT)) (deck-format.md AHFDM).
     fn apply(&self, s: &mut Session) -> Result<(), RunError> {
         let n = s.world("AHFDM")?.blocks().len();
         let mut add = Vec::new();

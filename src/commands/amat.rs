@@ -65,7 +65,7 @@ fn parse(r: &mut Reader<'_>, cx: &ParseCx<'_>) -> PResult<Box<dyn Command>> {
 }
 
 impl Command for Amat {
-    /// Adds materials and their pair rows (lower triangle by rows, facts §2 AMAT); DT and
+    /// Adds materials and their pair rows (lower triangle by rows, deck-format.md AMAT); DT and
     /// damping are not recomputed.
     fn apply(&self, s: &mut Session) -> Result<(), RunError> {
         let w = s.world("AMAT")?;

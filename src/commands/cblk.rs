@@ -36,7 +36,7 @@ fn parse(r: &mut Reader<'_>, _cx: &ParseCx<'_>) -> PResult<Box<dyn Command>> {
 }
 
 impl Command for Cblk {
-    /// Appends translated copies of blocks n1..n2 (facts §2 CBLK): geometry, mass, inertia and
+    /// Appends translated copies of blocks n1..n2 (deck-format.md CBLK): geometry, mass, inertia and
     /// constant force (AFRC additions included) kept; velocities and contact forces zeroed;
     /// deleted slots stay deleted; contacts with both blocks in the range are duplicated and
     /// shifted. Writes `<base>_0`.

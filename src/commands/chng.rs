@@ -1,4 +1,4 @@
-//! CHNG: change one control parameter. Layout: one line `KEYWORD values` (C source facts §2
+//! CHNG: change one control parameter. Layout: one line `KEYWORD values` (C source deck-format.md
 //! CHNG). The keyword goes on the line **after** CHNG: the original discards the rest of the
 //! command's own line. An unknown keyword is ignored by the original; bloks3d ignores it too, with
 //! a warning.
@@ -129,7 +129,7 @@ fn parse(r: &mut Reader<'_>, _cx: &ParseCx<'_>) -> PResult<Box<dyn Command>> {
 }
 
 impl Command for Chng {
-    /// Changes a parameter (facts §2 CHNG, every keyword); an unknown keyword is ignored as the
+    /// Changes a parameter (deck-format.md CHNG, every keyword); an unknown keyword is ignored as the
     /// original ignores it, with a log line.
     fn apply(&self, s: &mut Session) -> Result<(), RunError> {
         use crate::geom::Vec3;

@@ -41,7 +41,7 @@ fn parse(r: &mut Reader<'_>, _cx: &ParseCx<'_>) -> PResult<Box<dyn Command>> {
 }
 
 impl Command for Cmbc {
-    /// Replaces the BCs of the listed masters (facts §2 CMBC).
+    /// Replaces the BCs of the listed masters (deck-format.md CMBC).
     fn apply(&self, s: &mut Session) -> Result<(), RunError> {
         let deck_dir = s.deck_dir.clone();
         let w = s.world("CMBC")?;

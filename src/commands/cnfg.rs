@@ -1,5 +1,5 @@
 //! CNFG: change configuration variables (capacities, common-plane method, 2-D mode).
-//! Layout (C source facts §2 CNFG): `n` (line), then n records `KEYWORD value` (line each).
+//! Layout (C source deck-format.md CNFG): `n` (line), then n records `KEYWORD value` (line each).
 //! It matters only before INIT or RRST.
 
 use super::session::{RunError, Session};
@@ -83,7 +83,7 @@ fn parse(r: &mut Reader<'_>, _cx: &ParseCx<'_>) -> PResult<Box<dyn Command>> {
 
 impl Command for Cnfg {
     /// Capacities and model switches (common-plane method, 2-D mode) before INIT or RRST
-    /// (facts §2 CNFG); after them the original takes no notice, and neither does bloks3d
+    /// (deck-format.md CNFG); after them the original takes no notice, and neither does bloks3d
     /// (with a log line saying so).
     fn apply(&self, s: &mut Session) -> Result<(), RunError> {
         if s.world.is_some() {

@@ -30,7 +30,7 @@ fn parse(r: &mut Reader<'_>, _cx: &ParseCx<'_>) -> PResult<Box<dyn Command>> {
 }
 
 impl Command for Ebkr {
-    /// Deletes individual blocks with any corner inside the box (facts §2 EBKR).
+    /// Deletes individual blocks with any corner inside the box (deck-format.md EBKR).
     fn apply(&self, s: &mut Session) -> Result<(), RunError> {
         let b6: Vec<f64> = self.bounds.iter().map(|v| v.value).collect();
         let w = s.world("EBKR")?;

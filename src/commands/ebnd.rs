@@ -26,7 +26,7 @@ fn parse(r: &mut Reader<'_>, _cx: &ParseCx<'_>) -> PResult<Box<dyn Command>> {
 }
 
 impl Command for Ebnd {
-    /// Removes boundaries; they keep their numbers (facts §2 EBND).
+    /// Removes boundaries; they keep their numbers (deck-format.md EBND).
     fn apply(&self, s: &mut Session) -> Result<(), RunError> {
         let w = s.world("EBND")?;
         let mut done = Vec::new();

@@ -90,7 +90,7 @@ impl Command for Ehbk {
         })
     }
     /// Deletes individual blocks with any corner coordinate ≥ height along dir (z in the 2005
-    /// form; facts §2 EHBK).
+    /// form; deck-format.md EHBK).
     fn apply(&self, s: &mut Session) -> Result<(), RunError> {
         let d = self
             .dir

@@ -1,5 +1,5 @@
 //! GENB: generate individual blocks, from records in the deck (FILE) or from library prototypes
-//! (LIBRARY). Layout: C source facts §2 GENB. Only the deck records are read here; the library
+//! (LIBRARY). Layout: C source deck-format.md GENB. Only the deck records are read here; the library
 //! file itself is read by `crate::shape::library`.
 
 use super::session::{RunError, Session};
@@ -151,7 +151,7 @@ fn check_point(cx: &mut Validate<'_>, p: &[Spanned<f64>; 3], what: &str) {
     }
 }
 
-/// The original's size rule (facts §2 GENB LIBRARY): the first gradation point i with
+/// The original's size rule (deck-format.md GENB LIBRARY): the first gradation point i with
 /// p ≤ cumfrac[i]; SIZ[0] for i = 0, else linear between points i−1 and i. A p above every
 /// cumfrac (the original overruns its array) gives the last size.
 pub fn size_at(grad: &[(f64, f64)], p: f64) -> f64 {
@@ -171,7 +171,7 @@ pub fn size_at(grad: &[(f64, f64)], p: f64) -> f64 {
 }
 
 impl Command for Genb {
-    /// Generates blocks (facts §2 GENB), then writes `<base>_0`.
+    /// Generates blocks (deck-format.md GENB), then writes `<base>_0`.
     ///
     /// FILE: each block as given (jflag 1 fixed, 2 free; nbtype its prototype; corners relative
     /// to the centroid; the neighbour lists must match the faces). LIBRARY: per point, five draws
@@ -298,7 +298,7 @@ impl Command for Genb {
             }
         }
         if s.world("GENB")?.params().two_d {
-            // facts §4.8: the centroid's y is 1; corners of the first half at y = −0.01, the
+            // engine.md §4.8: the centroid's y is 1; corners of the first half at y = −0.01, the
             // rest at +0.01 (after the rotation, which is folded into the corners).
             for sp in &mut specs {
                 let half = sp.shape.corners.len() / 2;

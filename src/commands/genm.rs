@@ -1,5 +1,5 @@
 //! GENM: generate master blocks, from records in the deck (FILE) or from library master
-//! prototypes (LIBRARY). Layout: C source facts §2 GENM and its BC list ([`super::bc`]).
+//! prototypes (LIBRARY). Layout: C source deck-format.md GENM and its BC list ([`super::bc`]).
 
 use super::bc::{MasterBc, SpeedRule};
 use super::session::{RunError, Session};
@@ -263,7 +263,7 @@ impl Genm {
 }
 
 impl Command for Genm {
-    /// Generates master blocks (facts §2 GENM), then writes `<base>_0`. LIBRARY: each slave of
+    /// Generates master blocks (deck-format.md GENM), then writes `<base>_0`. LIBRARY: each slave of
     /// the master prototype is scaled, turned by the rotation vector and placed about the given
     /// centroid, with the master's material. FILE: existing blocks (whose GENB `nind` names this
     /// master) become its slaves. Any other keyword does nothing, but `<base>_0` is still

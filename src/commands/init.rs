@@ -1,5 +1,5 @@
 //! INIT: initialise the global variables (materials, contact table, gravity, sizes, gradation,
-//! damping, cell grid). Layout: C source facts §2 INIT, rows 1–8.
+//! damping, cell grid). Layout: C source deck-format.md INIT, rows 1–8.
 
 use super::session::{RunError, Session};
 use super::{Command, CommandSpec, DeckState, Layer, ParseCx, Validate, lower_triangle, v3};
@@ -256,7 +256,7 @@ pub fn fmt_tables(w: &mut DeckWriter, first: usize, mats: &[Material], cs: &[Con
 }
 
 impl Command for Init {
-    /// A new world (facts §2 INIT): materials (ρ = γ/|g|), the pair table as a lower triangle by
+    /// A new world (deck-format.md INIT): materials (ρ = γ/|g|), the pair table as a lower triangle by
     /// rows, gravity, sizes, damping, the cell grid, and the gradation kept for GENB LIBRARY.
     fn apply(&self, s: &mut Session) -> Result<(), RunError> {
         use crate::engine::{InitParams, World};

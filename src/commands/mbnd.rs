@@ -50,7 +50,7 @@ fn parse(r: &mut Reader<'_>, _cx: &ParseCx<'_>) -> PResult<Box<dyn Command>> {
 }
 
 impl Command for Mbnd {
-    /// Replaces the BCs of existing boundaries (facts §2 MBND).
+    /// Replaces the BCs of existing boundaries (deck-format.md MBND).
     fn apply(&self, s: &mut Session) -> Result<(), RunError> {
         let w = s.world("MBND")?;
         let dt = w.dt();

@@ -115,7 +115,7 @@ pub trait Command: fmt::Debug + Send + Sync + DynCommand + 'static {
     fn track(&self, st: &mut DeckState);
     /// Writes the records after the command name in canonical form, with field comments.
     fn fmt_records(&self, w: &mut DeckWriter);
-    /// Carries the command out on the session (what the original does, facts §2).
+    /// Carries the command out on the session (what the original does, deck-format.md).
     fn apply(&self, s: &mut Session) -> Result<(), RunError>;
     /// The restart file the command reads (RRST): stage naming and validation follow it.
     fn restart_read(&self) -> Option<&Spanned<String>> {

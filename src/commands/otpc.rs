@@ -21,7 +21,7 @@ fn parse(r: &mut Reader<'_>, _cx: &ParseCx<'_>) -> PResult<Box<dyn Command>> {
 
 impl Command for Otpc {
     /// From now on each plot event writes an `x,y,z` centroid line per block to the file
-    /// (in OUT; facts §2 OTPC).
+    /// (in OUT; deck-format.md OTPC).
     fn apply(&self, s: &mut Session) -> Result<(), RunError> {
         let path = std::path::PathBuf::from(&self.file.value);
         std::fs::write(s.out().join(&path), "")?;

@@ -25,7 +25,7 @@ fn parse(r: &mut Reader<'_>, _cx: &ParseCx<'_>) -> PResult<Box<dyn Command>> {
 }
 
 impl Command for Otsc {
-    /// From now on each print event writes the block's contacts to the file (in OUT; facts §2
+    /// From now on each print event writes the block's contacts to the file (in OUT; deck-format.md
     /// OTSC).
     fn apply(&self, s: &mut Session) -> Result<(), RunError> {
         let n = s.world("OTSC")?.blocks().len();

@@ -40,7 +40,7 @@ impl Command for Rrst {
         Some(&self.file)
     }
     /// Replaces the world by the one in a bloks3d restart, found in OUT first, then beside the
-    /// deck (facts §2 RRST): TIME = 0, every cell re-detected, no first-step halving from now on.
+    /// deck (deck-format.md RRST): TIME = 0, every cell re-detected, no first-step halving from now on.
     fn apply(&self, s: &mut Session) -> Result<(), RunError> {
         use super::session::RestartPayload;
         let name = &self.file.value;
@@ -67,7 +67,7 @@ impl Command for Rrst {
         s.state.gradation = p.state.gradation;
         s.state.origin = p.state.origin;
         // The file's capacities, but for the last CNFG size keyword of this stage, which wins
-        // (facts §2 CNFG: the original remembers only that one).
+        // (deck-format.md CNFG: the original remembers only that one).
         let mut cap = p.state.capacity;
         match s.state.capacity_given {
             Some((0, v)) => cap.0 = v,

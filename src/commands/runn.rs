@@ -19,7 +19,7 @@ pub struct Runn {
 }
 
 /// Whether a RUNN with this NRESTART writes the restart `<base>_<c1>` after its cycle `c1`
-/// (1-based, at most NCYCLE): every NRESTART cycles; NRESTART 0 writes none (facts §2 RUNN).
+/// (1-based, at most NCYCLE): every NRESTART cycles; NRESTART 0 writes none (deck-format.md RUNN).
 /// The one rule the run, the validation and the messages use.
 pub fn restart_due(nrestart: u64, c1: u64) -> bool {
     nrestart > 0 && c1 > 0 && c1.is_multiple_of(nrestart)
@@ -44,7 +44,7 @@ fn parse(r: &mut Reader<'_>, _cx: &ParseCx<'_>) -> PResult<Box<dyn Command>> {
 }
 
 impl Command for Runn {
-    /// Runs NCYCLE cycles (facts §2 RUNN, §4.2): the counter c restarts at 0; at the end of cycle
+    /// Runs NCYCLE cycles (deck-format.md RUNN, §4.2): the counter c restarts at 0; at the end of cycle
     /// c a plot when (c+1) mod NPLOT = 0, a print when (c+1) mod NPRINT = 0 and the restart
     /// `<base>_<c+1>` when (c+1) mod NRESTART = 0, in that order. A zero interval (the original
     /// divides by zero) means never. Resumed inside this RUNN, it continues at the restart's
@@ -155,7 +155,7 @@ pub struct CyclesRun {
     pub last: Option<crate::io::snapshot::Measures>,
 }
 
-/// The cycle loop of RUNN and REST (facts §2 RUNN, §4.2): up to `n` cycles; at the end of
+/// The cycle loop of RUNN and REST (deck-format.md RUNN, §4.2): up to `n` cycles; at the end of
 /// cycle c (0-based in the command) a plot when (c+1) mod NPLOT = 0, a print when (c+1) mod
 /// NPRINT = 0 and the restart `<base>_<c+1>` when (c+1) mod NRESTART = 0, in that order
 /// (`every` = [NPRINT, NPLOT, NRESTART]; 0 means never). With `rest`, each print row's
@@ -298,7 +298,7 @@ pub(super) fn run_cycles(
 }
 
 /// The end-of-command summary RUNN and REST log: cycles in all, blocks, contacts, kinetic
-/// energy, and the blocks that left the elimination limits (facts §4.2 step 7) since
+/// energy, and the blocks that left the elimination limits (engine.md §4.2 step 7) since
 /// `eliminated_before`.
 pub(super) fn run_summary(
     s: &mut Session,
@@ -313,7 +313,7 @@ pub(super) fn run_summary(
             w.contact_count(),
             w.kinetic_energy()
         );
-        // Blocks that left the elimination limits (facts §4.2 step 7) during this RUNN.
+        // Blocks that left the elimination limits (engine.md §4.2 step 7) during this RUNN.
         if let Some(first) = w.eliminations().get(eliminated_before) {
             effect += &format!(
                 "; {} blocks eliminated outside the domain limits (the first, block {}, at cycle {}, position {:?})",

@@ -24,7 +24,7 @@ use std::path::{Path, PathBuf};
 /// the clock at every GENB LIBRARY; `bloks3d run --seed S` changes it).
 pub const DEFAULT_SEED: u64 = 20100;
 
-/// The capacities of the original when CNFG gives none: blocks, masters, boundaries (facts §2
+/// The capacities of the original when CNFG gives none: blocks, masters, boundaries (deck-format.md
 /// CNFG).
 pub const DEFAULT_CAPACITY: (usize, usize, usize) = (50_000, 100, 20);
 
@@ -167,11 +167,11 @@ pub struct SessionState {
     /// CNFG capacities: blocks, masters, boundaries.
     pub capacity: (usize, usize, usize),
     /// The last CNFG size keyword of this stage (0 blocks, 1 masters, 2 boundaries) and its
-    /// value: the one capacity RRST takes in place of the restart file's (facts §2 CNFG). Only
+    /// value: the one capacity RRST takes in place of the restart file's (deck-format.md CNFG). Only
     /// meaningful before RRST in the same process, so restarts do not carry it.
     #[serde(skip)]
     pub capacity_given: Option<(usize, usize)>,
-    /// CNFG PROBLEMDIMENSION 2D given before INIT/RRST (facts §4.8).
+    /// CNFG PROBLEMDIMENSION 2D given before INIT/RRST (engine.md §4.8).
     pub two_d: bool,
     /// CNFG CP_METHOD given before INIT/RRST.
     pub cp_method: Option<crate::contact::CpMethod>,
@@ -510,7 +510,7 @@ impl Session {
         Ok(v as usize)
     }
 
-    /// Writes the restart `<base>_0` after a generation command (GENB, GENM, CBLK; facts §5.3).
+    /// Writes the restart `<base>_0` after a generation command (GENB, GENM, CBLK; outputs.md (the original's files)).
     pub fn write_zero(&mut self, cmd: &'static str) -> Result<(), RunError> {
         self.note_new_blocks();
         self.state.pos.command_done = true;

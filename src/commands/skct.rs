@@ -29,7 +29,7 @@ fn parse(r: &mut Reader<'_>, _cx: &ParseCx<'_>) -> PResult<Box<dyn Command>> {
 }
 
 impl Command for Skct {
-    /// Skips contacts between these material pairs, in either order (facts §2 SKCT).
+    /// Skips contacts between these material pairs, in either order (deck-format.md SKCT).
     fn apply(&self, s: &mut Session) -> Result<(), RunError> {
         let w = s.world("SKCT")?;
         let n = w.materials().len();

@@ -19,7 +19,7 @@ fn parse(r: &mut Reader<'_>, _cx: &ParseCx<'_>) -> PResult<Box<dyn Command>> {
 }
 
 impl Command for Wrst {
-    /// Writes a restart with the given name into OUT (facts §2 WRST; bloks3d's checked format).
+    /// Writes a restart with the given name into OUT (deck-format.md WRST; bloks3d's checked format).
     fn apply(&self, s: &mut Session) -> Result<(), RunError> {
         s.world("WRST")?;
         s.note_new_blocks();

@@ -13,7 +13,7 @@ fn parse(_r: &mut Reader<'_>, _cx: &ParseCx<'_>) -> PResult<Box<dyn Command>> {
 }
 
 impl Command for Zvel {
-    /// Zeroes every velocity (facts §2 ZVEL).
+    /// Zeroes every velocity (deck-format.md ZVEL).
     fn apply(&self, s: &mut Session) -> Result<(), RunError> {
         s.world("ZVEL")?.zero_velocities();
         s.log("ZVEL", "velocities zeroed")

@@ -1,4 +1,4 @@
-//! Fast Common Plane (Nezami et al. 2004; thesis §2.5.2, Fig. 2.5; facts §4.5): starting from the
+//! Fast Common Plane (Nezami et al. 2004; thesis §2.5.2, Fig. 2.5; engine.md §4.5): starting from the
 //! plane normal to the line of centroids (or the old plane), compare candidate planes built from
 //! the two nearest corners — normal to the line between them, parallel to a face of A or of B,
 //! parallel to an edge of each, or to an edge and the other corner — keep the one with the
@@ -9,7 +9,7 @@ use super::types::{DetectParams, FeatureKind, PairHistory, PlaneResult};
 use super::{CommonPlane, CpMethod};
 use crate::geom::Vec3;
 
-/// Candidate rounds (facts §4.5: "repeats up to 10 times").
+/// Candidate rounds (engine.md §4.5: "repeats up to 10 times").
 const MAX_ROUNDS: usize = 10;
 
 /// Full FCP search. Pairs with gap > 20·TOLCTC are reported with that gap; the caller's state

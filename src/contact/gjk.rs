@@ -2,7 +2,7 @@
 //! configuration-space obstacle M = (B + shift) − A, with the support mapping by corner
 //! hill-climbing and the Johnson sub-problem solved by Voronoi-region tests (Ericson,
 //! *Real-Time Collision Detection*, §5.1.5–5.1.6). This is the "corner/edge/face walk" that finds
-//! the nearest points in the Shortest Link Method (facts §4.5): the final simplex names the
+//! the nearest points in the Shortest Link Method (engine.md §4.5): the final simplex names the
 //! nearest corners, edge or face on each body, and warm-starts the next step.
 
 use super::support::PosedBlock;

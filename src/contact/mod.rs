@@ -1,4 +1,4 @@
-//! Contact detection by the common plane (thesis §2.5.2; facts §4.5–4.6): Shortest Link Method
+//! Contact detection by the common plane (thesis §2.5.2; engine.md §4.5–4.6): Shortest Link Method
 //! and Fast Common Plane, contact points, and the cell-grid neighbour search.
 //!
 //! The types below are the interface between detection and the engine's force law. The entry
@@ -38,7 +38,7 @@ pub struct CommonPlane {
 pub struct ContactPoint {
     /// Position on the common plane (global frame).
     pub position: Vec3,
-    /// Signed overlap: negative means penetration (facts §4.6).
+    /// Signed overlap: negative means penetration (engine.md §4.6).
     pub overlap: f64,
 }
 
@@ -49,7 +49,7 @@ impl ContactPoint {
     };
 }
 
-/// Room for contact points per pair: the original keeps 20 (facts §4.6).
+/// Room for contact points per pair: the original keeps 20 (engine.md §4.6).
 pub const MAX_CONTACT_POINTS: usize = 20;
 
 /// A fixed-capacity list of at most [`MAX_CONTACT_POINTS`] contact points, stored inline so that
@@ -155,7 +155,7 @@ impl<'de> Deserialize<'de> for ContactPoints {
 pub struct ContactGeometry {
     /// The common plane.
     pub plane: CommonPlane,
-    /// Gap between the bodies across the plane; negative for overlap (facts §4.5).
+    /// Gap between the bodies across the plane; negative for overlap (engine.md §4.5).
     pub gap: f64,
     /// Contact points (one for corner contacts, several for edge–face and face–face); filled for
     /// real contacts (gap < 0) only.

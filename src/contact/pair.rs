@@ -1,4 +1,4 @@
-//! The pair-level API the engine calls: a full check ([`detect_pair`], facts §4.5 "full
+//! The pair-level API the engine calls: a full check ([`detect_pair`], engine.md §4.5 "full
 //! detection") and the cheap per-cycle [`rough_update`] from the stored nearest features, with
 //! the contact states (real, potential, none) and the history a pair carries between steps.
 //! Both are pure functions of their inputs and never allocate.
@@ -11,7 +11,7 @@ use super::{ContactGeometry, ContactPoints, CpMethod, fcp, points, slm};
 
 /// Full check of the pair (A, B): the common plane by the chosen method (warm-started from
 /// `warm` when given), the contact state (gap < 0 real, gap < 3·TOLCTC potential, else none;
-/// FCP drops gap > 20·TOLCTC), and contact points for a real contact (facts §4.5–4.6).
+/// FCP drops gap > 20·TOLCTC), and contact points for a real contact (engine.md §4.5–4.6).
 pub fn detect_pair(
     a: &PosedBlock,
     b: &PosedBlock,
@@ -32,7 +32,7 @@ pub fn detect_pair(
     finish(a, b, r, state)
 }
 
-/// Rough update (facts §4.5): moves the plane using the stored nearest features, without a
+/// Rough update (engine.md §4.5): moves the plane using the stored nearest features, without a
 /// search. Returns `None` when a full check is needed instead: a potential contact turned real,
 /// |Δgap| > `rough_dgap` while gap < `rough_gap`, another corner became nearest, or the stored
 /// features no longer describe the pair. Otherwise gap < 0 is real, gap < TOLCTC potential, and

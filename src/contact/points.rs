@@ -1,4 +1,4 @@
-//! Contact points on the common plane (facts §4.6). The corners of A lying within |gap| of A's
+//! Contact points on the common plane (engine.md §4.6). The corners of A lying within |gap| of A's
 //! deepest corner (signed distance to the plane beyond gap/2), and likewise for B, select a
 //! corner, an edge or a face on each side; the points are then placed on the plane:
 //! corner–corner, corner–edge and corner–face give 1, edge–edge 1, edge–face 1–2, and

@@ -1,4 +1,4 @@
-//! Shortest Link Method (Nezami et al. 2006; thesis §2.5.2; facts §4.5): pull the bodies apart,
+//! Shortest Link Method (Nezami et al. 2006; thesis §2.5.2; engine.md §4.5): pull the bodies apart,
 //! find the shortest link between them, move back, and put the common plane through the link's
 //! midpoint, normal to it. gap = 2 × (distance of B's point from the plane), negative for overlap.
 
@@ -14,7 +14,7 @@ const MAX_REFINE: usize = 10;
 /// that certainly separates the bodies, so this is a guard).
 const MAX_DOUBLING: usize = 60;
 
-/// The pulled-apart search's separation for a pair (facts §4.5): 10·TOLCTC at the first cycle of
+/// The pulled-apart search's separation for a pair (engine.md §4.5): 10·TOLCTC at the first cycle of
 /// a RUNN; otherwise max(TOLCTC, s) with s the sum of the last step moves, and for a pair in real
 /// contact s + |gap| when s > |gap|, else 2|gap|.
 pub fn separation(warm: Option<&PairHistory>, p: &DetectParams) -> f64 {

@@ -1,5 +1,5 @@
 //! A block as detection sees it (global corners plus library topology) and the support mapping
-//! by hill-climbing over corner neighbours (the "corner walk" of facts §4.5).
+//! by hill-climbing over corner neighbours (the "corner walk" of engine.md §4.5).
 
 use crate::geom::{Polyhedron, Vec3};
 
@@ -7,7 +7,7 @@ use crate::geom::{Polyhedron, Vec3};
 /// topology (faces, edges, corner neighbours), centroid and bounding radius.
 #[derive(Clone, Copy, Debug)]
 pub struct PosedBlock<'a> {
-    /// Faces, edges and corner neighbours (the library prototype's topology, facts §3.3).
+    /// Faces, edges and corner neighbours (the library prototype's topology, shapes.md §1).
     pub topology: &'a Polyhedron,
     /// Global corner coordinates, indexed like `topology.corners`.
     pub corners: &'a [Vec3],

@@ -1,5 +1,5 @@
 //! Unit tests of the common-plane detection on shapes with known answers (cubes, an octahedron):
-//! gaps and normals follow from elementary geometry; contact points from facts §4.6.
+//! gaps and normals follow from elementary geometry; contact points from engine.md §4.6.
 
 use super::*;
 use crate::geom::{Mat3, Polyhedron, hull::convex_hull};
@@ -75,7 +75,7 @@ fn separated_cubes_gap_is_distance() {
 }
 
 /// Face–face overlap δ with a lateral offset: gap = −δ; four points at the corners of the
-/// overlapping rectangle, each with overlap −δ (facts §4.6, face–face clipping).
+/// overlapping rectangle, each with overlap −δ (engine.md §4.6, face–face clipping).
 #[test]
 fn overlapping_cubes_face_face_four_points() {
     let c = cube();
@@ -111,7 +111,7 @@ fn overlapping_cubes_face_face_four_points() {
 }
 
 /// Corner–face: an octahedron's lower corner 0.3·TOLCTC into a cube's top face gives one point
-/// below the corner with overlap −δ (facts §4.6 corner–face).
+/// below the corner with overlap −δ (engine.md §4.6 corner–face).
 #[test]
 fn corner_face_one_point() {
     let (c, o8) = (cube(), octahedron(0.5));
@@ -140,7 +140,7 @@ fn corner_face_one_point() {
 }
 
 /// Edge–face: a cube turned 45° about x rests an edge on a cube's top face, overlap δ: two
-/// points at the ends of the edge's part over the face (facts §4.6 edge–face, 1–2 points).
+/// points at the ends of the edge's part over the face (engine.md §4.6 edge–face, 1–2 points).
 #[test]
 fn edge_face_two_points() {
     let c = cube();
@@ -169,7 +169,7 @@ fn edge_face_two_points() {
 }
 
 /// Edge–edge: crossed edges (A's ridge along x, B's along y) give one point at the crossing
-/// with overlap −δ (facts §4.6 edge–edge).
+/// with overlap −δ (engine.md §4.6 edge–edge).
 #[test]
 fn edge_edge_one_point() {
     let c = cube();
@@ -200,7 +200,7 @@ fn edge_edge_one_point() {
 }
 
 /// Warm start and rough update reproduce the full check after a small move, and a potential
-/// contact turning real forces a full check (facts §4.5 rough-update triggers).
+/// contact turning real forces a full check (engine.md §4.5 rough-update triggers).
 #[test]
 fn warm_start_and_rough_update() {
     let c = cube();
@@ -262,7 +262,7 @@ fn coincident_blocks_do_not_abort() {
     }
 }
 
-/// Separation rule of facts §4.5.
+/// Separation rule of engine.md §4.5.
 #[test]
 fn separation_rule() {
     let mut p = params();
@@ -338,7 +338,7 @@ fn hill_climb_support_equals_scan() {
     }
 }
 
-/// Rough-update triggers (facts §4.5): a gap change above 1e−4·FRAC while the gap is below
+/// Rough-update triggers (engine.md §4.5): a gap change above 1e−4·FRAC while the gap is below
 /// −1.1e−4·FRAC needs a full check, a small change does not; with FCP a new nearest corner
 /// needs a full check.
 #[test]
@@ -380,7 +380,7 @@ fn rough_update_triggers() {
 }
 
 /// Rotated face–face: cube B turned 10° about the contact normal on cube A; the clipped overlap
-/// polygon of two equal squares turned about their common centre is an octagon (facts §4.6,
+/// polygon of two equal squares turned about their common centre is an octagon (engine.md §4.6,
 /// face–face clipping: no corner of either face lies inside the other, all 8 points are edge
 /// crossings), every point with overlap −δ.
 #[test]
@@ -403,7 +403,7 @@ fn rotated_face_face_polygon() {
 }
 
 /// When the rough update accepts (same nearest features), it gives the full check's plane and
-/// gap: it re-solves the same features the warm full check would converge on (facts §4.5).
+/// gap: it re-solves the same features the warm full check would converge on (engine.md §4.5).
 #[test]
 fn rough_update_matches_full_check_when_accepted() {
     use rand::{Rng, SeedableRng};

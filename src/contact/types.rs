@@ -6,10 +6,10 @@ use super::{CommonPlane, ContactGeometry, CpMethod};
 use crate::geom::Vec3;
 use serde::{Deserialize, Serialize};
 
-/// Parameters of one detection call (facts §4.1, §4.5).
+/// Parameters of one detection call (engine.md §4.1, §4.5).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct DetectParams {
-    /// Contact tolerance TOLCTC = 0.4·FRAC·ESIZMN (facts §4.1).
+    /// Contact tolerance TOLCTC = 0.4·FRAC·ESIZMN (engine.md §4.1).
     pub tolctc: f64,
     /// Common-plane search (CNFG CP_METHOD).
     pub method: CpMethod,
@@ -27,7 +27,7 @@ pub struct DetectParams {
 }
 
 impl DetectParams {
-    /// Parameters from TOLCTC and FRAC as the original derives them (facts §4.1, §4.5), for the
+    /// Parameters from TOLCTC and FRAC as the original derives them (engine.md §4.1, §4.5), for the
     /// Shortest Link Method, not the first cycle, and no step moves.
     pub fn new(tolctc: f64, frac: f64) -> Self {
         DetectParams {
@@ -41,7 +41,7 @@ impl DetectParams {
     }
 }
 
-/// What a full check or rough update concluded about a pair (facts §4.5 "States").
+/// What a full check or rough update concluded about a pair (engine.md §4.5 "States").
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum ContactState {
     /// gap < 0: the bodies overlap; contact points and forces follow.
@@ -52,7 +52,7 @@ pub enum ContactState {
     None,
 }
 
-/// The kind of feature each body presents to the common plane (facts §4.6).
+/// The kind of feature each body presents to the common plane (engine.md §4.6).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub enum FeatureKind {
     /// Not determined (no contact points computed).

@@ -1,4 +1,4 @@
-//! Block–plane contact (facts §4.5 "Block–wall", §4.6 "Against a wall"): the common plane is the
+//! Block–plane contact (engine.md §4.5 "Block–wall", §4.6 "Against a wall"): the common plane is the
 //! wall itself, facing the block; the gap is the nearest corner's signed distance; there is one
 //! contact point per corner past the wall, with overlap = −depth.
 
@@ -23,7 +23,7 @@ pub fn centroid_distance(wall: &WallPlane, centroid: &Vec3) -> f64 {
 /// Detects the contact of a block (its global corners and centroid) with a wall, writing the
 /// common plane, gap and points into `out` (its point buffer is reused). The block is body A and
 /// the wall body B, so the plane normal points from the block towards the wall. Returns `false`
-/// (and leaves `out` unspecified) when the pair is dropped: gap > 20·TOLCTC (facts §4.5).
+/// (and leaves `out` unspecified) when the pair is dropped: gap > 20·TOLCTC (engine.md §4.5).
 pub fn detect_wall(
     corners: &[Vec3],
     centroid: &Vec3,
@@ -57,7 +57,7 @@ pub fn detect_wall(
     for c in corners {
         let d = facing.dot(&(c - wall.point));
         if d < 0.0 {
-            // Room for MAX_CONTACT_POINTS corners, as the original (facts §4.6).
+            // Room for MAX_CONTACT_POINTS corners, as the original (engine.md §4.6).
             out.points.push(ContactPoint {
                 position: c - facing * d,
                 overlap: d,

@@ -1,10 +1,10 @@
-//! Boundary conditions of master blocks (facts §2 GENM BC list, MBLK, CMBC; §4.4) and the
-//! record form of plane BCs (facts §2 ABND/MBND), plus the bloks3d loading extensions
+//! Boundary conditions of master blocks (deck-format.md GENM BC list, MBLK, CMBC; §4.4) and the
+//! record form of plane BCs (deck-format.md ABND/MBND), plus the bloks3d loading extensions
 //! (docs/loading.md): a servo holding a force or stress, a half-sine pulse train (thesis
 //! Fig. 6.3) and a tabulated history.
 //!
 //! A BC acts on one degree of freedom of a rigid master (`node` 0/1/2 = x/y/z translation) or on
-//! the whole body (`node` −1). Directions are used as given, not normalised (facts §2), except by
+//! the whole body (`node` −1). Directions are used as given, not normalised (deck-format.md), except by
 //! the servo, which measures and moves along the unit direction.
 
 use super::error::EngineError;
@@ -12,7 +12,7 @@ use super::plane::{PlaneBc, PlaneMotionKind};
 use crate::geom::Vec3;
 use serde::{Deserialize, Serialize};
 
-/// What a BC drives (facts §2: bctype 0 rotation, 1 translation, 2 force).
+/// What a BC drives (deck-format.md: bctype 0 rotation, 1 translation, 2 force).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum BcTarget {
     /// bctype 0: prescribed rotation (whole body only), radians along `direction`.
@@ -96,7 +96,7 @@ pub enum BcLaw {
     /// Extension bctype 14: the master turns freely under its moments about every axis
     /// perpendicular to the direction d (a loading plate that may tilt: d = (0, 0, 1) frees
     /// the rotations about x and y and keeps the spin about z at zero). Without it a master
-    /// with no whole-body BC never turns (facts §4.4). Ignored under a whole-body motion BC.
+    /// with no whole-body BC never turns (engine.md §4.4). Ignored under a whole-body motion BC.
     /// Appended after `Pressure`: the bincode tags of the older variants stay as they were.
     Tilt,
 }
@@ -116,9 +116,9 @@ pub struct MasterBc {
     pub node: i64,
     /// Direction (not normalised).
     pub direction: Vec3,
-    /// Steps left (facts §2: trunc(value/(speed·DT)) or trunc(duration/DT), with the DT of the
+    /// Steps left (deck-format.md: trunc(value/(speed·DT)) or trunc(duration/DT), with the DT of the
     /// moment the BC was read). A motion BC acts while `nsteps > 0`, so it runs nsteps steps; a
-    /// motion DOF BC then locks its DOF (facts §4.4). `i64::MAX`: unlimited (constant force,
+    /// motion DOF BC then locks its DOF (engine.md §4.4). `i64::MAX`: unlimited (constant force,
     /// servo).
     pub nsteps: i64,
     /// Steps acted so far (the BC's own clock).
@@ -151,7 +151,7 @@ fn check_finite(what: &str, v: f64) -> Result<(), EngineError> {
 }
 
 impl MasterBc {
-    /// A legacy BC record `bctype ftype node dx dy dz value [speed [duration]]` (facts §2 GENM
+    /// A legacy BC record `bctype ftype node dx dy dz value [speed [duration]]` (deck-format.md GENM
     /// BC list, MBLK, CMBC). `speed` is ignored for a constant force (GENM does not read it;
     /// MBLK reads it and ignores it); `duration` is needed for ftype 1. nsteps is fixed with
     /// `dt`, the DT of this moment.
@@ -191,7 +191,7 @@ impl MasterBc {
             )));
         }
         if node >= 0 && direction[node as usize] == 0.0 {
-            // facts §4.4: a zero direction component on the BC's own DOF is fatal.
+            // engine.md §4.4: a zero direction component on the BC's own DOF is fatal.
             return Err(EngineError::Setup(format!(
                 "BC on DOF {node} has a zero direction component on that DOF (direction {:?})",
                 direction
@@ -526,7 +526,7 @@ impl MasterBc {
     }
 
     /// Whether the BC prescribes the motion of the whole body (node −1, rotation or translation):
-    /// such a master is under pure displacement control (facts §4.4).
+    /// such a master is under pure displacement control (engine.md §4.4).
     pub fn is_whole_body_motion(&self) -> bool {
         self.node == -1 && self.target != BcTarget::Force && self.law != BcLaw::Tilt
     }
@@ -711,7 +711,7 @@ pub fn parse_history_csv(name: &str, text: &str) -> Result<Vec<(f64, f64)>, Engi
 }
 
 impl PlaneBc {
-    /// A plane BC record `ftype dx dy dz value speed [duration]` (facts §2 ABND/MBND): a
+    /// A plane BC record `ftype dx dy dz value speed [duration]` (deck-format.md ABND/MBND): a
     /// whole-plane translation; nsteps = trunc(value/(speed·DT)) for ftype 0, trunc(duration/DT)
     /// for ftype 1, fixed with this `dt`. The original has no guard for speed 0 (a division by
     /// zero); here speed 0 gives nsteps 0, a BC that moves by 0.
@@ -776,7 +776,7 @@ mod tests {
 
     #[test]
     fn legacy_nsteps_follow_facts_2() {
-        // facts §2 GENM BC list: nsteps = trunc(value/(speed·DT)); trunc(duration/DT); 0 for
+        // deck-format.md GENM BC list: nsteps = trunc(value/(speed·DT)); trunc(duration/DT); 0 for
         // speed 0; constant force unlimited.
         let d = Vec3::new(1.0, 0.0, 0.0);
         let b = MasterBc::legacy(1, 0, 0, d, 0.01, 0.1, None, 1e-3).unwrap();
@@ -790,7 +790,7 @@ mod tests {
         let b = MasterBc::legacy(2, 0, -1, d, 5.0, 0.0, None, 1e-3).unwrap();
         assert_eq!(b.nsteps, i64::MAX);
         assert!(MasterBc::legacy(1, 1, -1, d, 0.01, 2.0, None, 1e-3).is_err());
-        // Zero direction component on its own DOF is fatal (facts §4.4).
+        // Zero direction component on its own DOF is fatal (engine.md §4.4).
         assert!(MasterBc::legacy(1, 0, 1, d, 0.0, 0.0, None, 1e-3).is_err());
         // Rotation needs the whole body.
         assert!(MasterBc::legacy(0, 0, 2, Vec3::z(), 0.1, 1.0, None, 1e-3).is_err());
@@ -864,7 +864,7 @@ mod tests {
 
     #[test]
     fn plane_record_nsteps() {
-        // facts §2 ABND: trunc(value/(speed·DT)), trunc(duration/DT).
+        // deck-format.md ABND: trunc(value/(speed·DT)), trunc(duration/DT).
         let b = PlaneBc::from_record(0, Vec3::z(), 0.02, 0.1, None, 1e-3).unwrap();
         assert_eq!(b.nsteps, 200);
         let b = PlaneBc::from_record(1, Vec3::z(), 0.02, 3.0, Some(0.5), 1e-3).unwrap();

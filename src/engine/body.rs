@@ -1,5 +1,5 @@
 //! The body model: a rigid body (mass, principal moments, pose, velocities) carrying one convex
-//! piece. Individual blocks are bodies of one piece; a master block (facts §4.4) is a rigid body
+//! piece. Individual blocks are bodies of one piece; a master block (engine.md §4.4) is a rigid body
 //! whose pieces are its slave blocks, each a `Block` with `master = Some(m)`.
 
 use crate::geom::mass::mass_properties;
@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 use std::sync::Arc;
 
 /// A shape ready to be shared by many blocks: centred on its centroid, in its principal frame,
-/// with its unit-density mass properties (a library prototype, facts §3.1).
+/// with its unit-density mass properties (a library prototype, shapes.md §1).
 #[derive(Clone, Debug)]
 pub struct Prototype {
     /// Corners about the centroid in the principal frame, with the topology.
@@ -84,7 +84,7 @@ pub struct Block {
     pub mass: f64,
     /// Principal moments of inertia (ascending), body frame.
     pub moments: Vec3,
-    /// Bounding radius: farthest corner + TOLCTC/2 (facts §2 GENB).
+    /// Bounding radius: farthest corner + TOLCTC/2 (deck-format.md GENB).
     pub radius: f64,
     /// Centroid (global).
     pub position: Vec3,

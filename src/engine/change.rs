@@ -21,10 +21,10 @@ impl World {
         self.model.params.consts.dt = dt;
     }
 
-    /// Sets the global damping ratio GLDGRT; AA1, AA2 recomputed with ρ0 (facts §2 CHNG).
+    /// Sets the global damping ratio GLDGRT; AA1, AA2 recomputed with ρ0 (deck-format.md CHNG).
     pub fn set_global_damping(&mut self, gldgrt: f64) {
         self.model.params.init.gldgrt = gldgrt;
-        // CHNG recomputes with the true minimum density (facts §2 CHNG), unlike INIT's ρ0.
+        // CHNG recomputes with the true minimum density (deck-format.md CHNG), unlike INIT's ρ0.
         let (rho_min, kn00) = (self.model.min_density(), self.model.pairs.props[0].kn);
         let (a1, a2) = super::params::global_damping(
             &self.model.params.init,
@@ -36,7 +36,7 @@ impl World {
         self.model.params.consts.aa2 = a2;
     }
 
-    /// Sets the contact damping ratio CTDGRT; AA3, AA4 recomputed (facts §2 CHNG).
+    /// Sets the contact damping ratio CTDGRT; AA3, AA4 recomputed (deck-format.md CHNG).
     pub fn set_contact_damping(&mut self, ctdgrt: f64) {
         self.model.params.init.ctdgrt = ctdgrt;
         let (rho_min, p) = (self.model.min_density(), self.model.pairs.props[0]);
@@ -55,7 +55,7 @@ impl World {
     }
 
     /// CHNG CONTACTPROP: stores the pair (either order of i, j); for pair (0,0) scales DT, AA3,
-    /// AA4 as the original does (facts §2 CHNG).
+    /// AA4 as the original does (deck-format.md CHNG).
     pub fn set_contact_props(
         &mut self,
         i: usize,
@@ -88,7 +88,7 @@ impl World {
         self.model.params.consts.tolrx *= f;
     }
 
-    /// CHNG TIMESTEP (facts §2 CHNG): FRAC = f; DT = f·2·√(ρmin·BSIZMN³/kn00) with ρmin the
+    /// CHNG TIMESTEP (deck-format.md CHNG): FRAC = f; DT = f·2·√(ρmin·BSIZMN³/kn00) with ρmin the
     /// smallest density; AA1 and AA2 recomputed; TOLCTC = TOLRX = 0.4·f·ESIZMN and the Verlet
     /// skin with it; AA3, AA4 unchanged; K1 of every pair follows the new FRAC; the neighbour
     /// lists are rebuilt. Returns the new DT and the ρmin used.
@@ -121,7 +121,7 @@ impl World {
     }
 
     /// AMAT: appends materials and the new pair rows (lower triangle by rows for
-    /// i = NMAT..NMAT+k−1, j = 0..i). DT and damping are not recomputed (facts §2 AMAT).
+    /// i = NMAT..NMAT+k−1, j = 0..i). DT and damping are not recomputed (deck-format.md AMAT).
     pub fn add_materials(
         &mut self,
         materials: &[MaterialSpec],
@@ -290,7 +290,7 @@ impl World {
     }
 
     /// AFRC: the pending request, replacing the one before (the original keeps one request and
-    /// never clears it, so a later RUNN reaching the cycle adds it again; facts §2 AFRC).
+    /// never clears it, so a later RUNN reaching the cycle adds it again; deck-format.md AFRC).
     pub fn schedule_load(&mut self, load: ScheduledLoad) {
         self.loads.clear();
         self.loads.push(load);
@@ -323,7 +323,7 @@ impl World {
     }
 
     /// Full checks of every candidate pair every cycle (`false`) instead of the original's
-    /// rough update between full checks (facts §4.5; `bloks3d bench --full-checks`).
+    /// rough update between full checks (engine.md §4.5; `bloks3d bench --full-checks`).
     pub fn set_rough_update(&mut self, on: bool) {
         self.model.params.rough_update = on;
     }
@@ -338,7 +338,7 @@ impl World {
         }
     }
 
-    /// MBND: replaces plane `k`'s BCs (facts §2 MBND: the old BCs are replaced).
+    /// MBND: replaces plane `k`'s BCs (deck-format.md MBND: the old BCs are replaced).
     pub fn set_plane_bcs(&mut self, k: usize, bcs: Vec<PlaneBc>) -> Result<(), EngineError> {
         let n = self.bodies.planes.len();
         let p = self.bodies.planes.get_mut(k).ok_or_else(|| {

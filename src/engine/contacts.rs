@@ -1,6 +1,6 @@
 //! The contact state of the world: one slot per candidate pair (its common plane, points, shear
 //! history and forces), the Verlet neighbour lists that decide the candidates, and the phases of
-//! a cycle that work on them (facts §4.2 steps 8–12): rebuild the candidates, detect every pair
+//! a cycle that work on them (engine.md §4.2 steps 8–12): rebuild the candidates, detect every pair
 //! and run the force law, then hand the forces to the blocks in a fixed order.
 //!
 //! Every function here works on explicit parts ([`Bodies`], [`Model`]), not on the world.
@@ -24,7 +24,7 @@ use crate::geom::Vec3;
 use serde::{Deserialize, Serialize};
 
 /// The persistent state of one candidate pair: its last common plane and points, and its
-/// shear history (facts §4.5 states; §4.7 shear carried across steps).
+/// shear history (engine.md §4.5 states; §4.7 shear carried across steps).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct PairSlot {
     /// Body A (block index).
@@ -214,7 +214,7 @@ pub(super) fn mech_input(
     mi
 }
 
-/// The law's constants of this cycle (facts §4.1).
+/// The law's constants of this cycle (engine.md §4.1).
 pub(super) fn law_constants(model: &Model) -> LawConstants {
     let k = &model.params.consts;
     LawConstants {
@@ -442,7 +442,7 @@ impl Contacts {
                     near && detect_blocks(a, b, &mut s.warm, &mut s.moved, &ctx, &mut s.geom)
                 }
             };
-            // States (facts §4.5): gap < 3·TOLCTC is kept (potential or real), else discarded.
+            // States (engine.md §4.5): gap < 3·TOLCTC is kept (potential or real), else discarded.
             if !found || s.geom.gap >= 3.0 * ctx.tolctc {
                 s.has_plane = false;
                 s.geom.points.clear();

@@ -1,6 +1,6 @@
 //! Block–block detection behind one function, [`detect_blocks`]: the engine's adapter to the
 //! common-plane search of `contact::pair` (Shortest Link Method or Fast Common Plane, warm-started
-//! from the pair's last history; facts §4.5–4.6).
+//! from the pair's last history; engine.md §4.5–4.6).
 
 use super::body::Block;
 use crate::contact::{
@@ -9,9 +9,9 @@ use crate::contact::{
 
 /// Detects the common plane of two blocks (A = `a`, B = `b`), writing plane, gap and points
 /// into `out` and the warm start for the next step into `warm`. Returns `false` when the pair
-/// is discarded (facts §4.5 "States": not real, not potential).
+/// is discarded (engine.md §4.5 "States": not real, not potential).
 ///
-/// The original's rhythm (facts §4.2 steps 4, 8, 10): a full check when the pair's blocks have
+/// The original's rhythm (engine.md §4.2 steps 4, 8, 10): a full check when the pair's blocks have
 /// moved more than TOLCTC/2 in total since the pair's last full check (`moved`, reset here),
 /// at c = 0, or for a new pair; otherwise the rough update from the stored nearest features,
 /// which itself falls back to a full check when it cannot vouch for the result.

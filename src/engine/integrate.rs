@@ -1,4 +1,4 @@
-//! Central-difference integration of a rigid block (thesis Eq. 2.13–2.17; facts §4.3) with the
+//! Central-difference integration of a rigid block (thesis Eq. 2.13–2.17; engine.md §4.3) with the
 //! original's damped update v ← (AA1·v + DT·F/m)·AA2 and its first-step halving.
 //!
 //! Rotation is integrated in the principal frame with the gyroscopic terms
@@ -25,11 +25,11 @@ pub struct StepConstants {
     pub aa1: f64,
     /// Global damping AA2.
     pub aa2: f64,
-    /// ZERO: an angular step |Δθ| below it sets ω to 0 (facts §4.3).
+    /// ZERO: an angular step |Δθ| below it sets ω to 0 (engine.md §4.3).
     pub zero: f64,
     /// Halve the new velocities (c = 0 of a RUNN not after RRST).
     pub halve: bool,
-    /// CNFG PROBLEMDIMENSION 2D (facts §4.8): y motion and x/z rotation are zeroed.
+    /// CNFG PROBLEMDIMENSION 2D (engine.md §4.8): y motion and x/z rotation are zeroed.
     pub two_d: bool,
 }
 
@@ -39,7 +39,7 @@ pub fn integrate_block(b: &mut Block, k: &StepConstants) {
     let mut f = b.const_force + b.contact_force;
     let mut t = b.const_moment + b.contact_moment;
     if k.two_d {
-        // Plane motion in x–z: no y force, rotation about y only (facts §4.8).
+        // Plane motion in x–z: no y force, rotation about y only (engine.md §4.8).
         f.y = 0.0;
         t.x = 0.0;
         t.z = 0.0;
@@ -92,7 +92,7 @@ pub fn refresh_corners(b: &mut Block) {
     b.step_move = mv2.sqrt();
 }
 
-/// The damped central-difference update of one rigid body (Eq. 2.15–2.16 with facts §4.3).
+/// The damped central-difference update of one rigid body (Eq. 2.15–2.16 with engine.md §4.3).
 /// Returns the new velocity, the new angular velocity (global) and the body-frame rotation
 /// increment (None when |Δθ| < ZERO, which also zeroes ω).
 #[allow(clippy::too_many_arguments)]

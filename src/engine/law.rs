@@ -1,4 +1,4 @@
-//! Contact force laws behind one trait (facts §4.7; thesis Eq. 2.7–2.10). The law turns a pair's
+//! Contact force laws behind one trait (engine.md §4.7; thesis Eq. 2.7–2.10). The law turns a pair's
 //! geometry (common plane, points), the bodies' velocities and the pair's history (shear force)
 //! into the force and moments on both bodies. Detection and integration do not know which law
 //! runs, so later physics (other stiffness laws, breakage, wear) plugs in here.
@@ -28,7 +28,7 @@ impl SideMotion {
     }
 }
 
-/// Constants a law may use (facts §4.1).
+/// Constants a law may use (engine.md §4.1).
 #[derive(Clone, Copy, Debug)]
 pub struct LawConstants {
     /// Time step.
@@ -175,7 +175,7 @@ pub(super) enum Variant {
     Linear,
 }
 
-/// The shared structure of both laws (facts §4.7):
+/// The shared structure of both laws (engine.md §4.7):
 /// 1. normal spring per point (d = −overlap > 0), Fns = ΣFn;
 /// 2. one shear force per pair: the old force loses its component along the new normal, then
 ///    ΔFs = ks·v_s·DT from B's velocity relative to A at the |overlap|-weighted mean point
@@ -350,7 +350,7 @@ pub(super) trait PairLaw {
     fn variant(&self) -> Variant;
 }
 
-/// The law of the pair table (facts §4.7): every pair of a legacy deck.
+/// The law of the pair table (engine.md §4.7): every pair of a legacy deck.
 pub(super) struct Legacy<'a> {
     props: &'a PairProps,
     k: &'a LawConstants,
@@ -395,7 +395,7 @@ pub struct MechInput {
 /// The normal spring of a pair with a model extension.
 #[derive(Clone, Copy, Debug)]
 enum MechNormal {
-    /// The pair table's spring (facts §4.7).
+    /// The pair table's spring (engine.md §4.7).
     Table { kn: f64, k1: f64, power2: f64 },
     /// HRTZ: the pair carries Fn = (4/3)·E*·√R*·d_max^(3/2) (Hertz 1882), shared among the
     /// penetrating points by d_i/Σd.
@@ -687,7 +687,7 @@ mod tests {
 
     #[test]
     fn normal_force_is_kn_d_plus_k1_d_power2() {
-        // facts §4.7: Fn = kn·d + K1·d^POWER2 per point, pushing A away from B (−n).
+        // engine.md §4.7: Fn = kn·d + K1·d^POWER2 per point, pushing A away from B (−n).
         let g = geom(&[-1e-3, -4e-3, 2e-3]);
         let mut h = ShearHistory::default();
         let f =
@@ -703,7 +703,7 @@ mod tests {
 
     #[test]
     fn shear_is_capped_and_shared_by_depth_when_slipping() {
-        // facts §4.7: |Fs| ≤ Fns·tanφ; slipped shares (d_i/Σd)·Fs.
+        // engine.md §4.7: |Fs| ≤ Fns·tanφ; slipped shares (d_i/Σd)·Fs.
         let g = geom(&[-1e-3, -3e-3]);
         let mut h = ShearHistory {
             shear: Vec3::new(1e9, 0.0, 7.0),

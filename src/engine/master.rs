@@ -1,4 +1,4 @@
-//! Master blocks (facts §4.4): rigid bodies made of several convex pieces, the slave blocks. A
+//! Master blocks (engine.md §4.4): rigid bodies made of several convex pieces, the slave blocks. A
 //! master has the body model of a block (mass, principal moments, pose, half-step velocities,
 //! the same damped update) and carries its slaves rigidly. Which degrees of freedom move under
 //! forces and which follow an imposed velocity is the master's [`MasterControl`]; the boundary

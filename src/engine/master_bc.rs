@@ -1,8 +1,8 @@
-//! Master blocks built from GENM records and driven by their boundary conditions (facts §2
+//! Master blocks built from GENM records and driven by their boundary conditions (deck-format.md
 //! GENM, MBLK, CMBC; §4.4). The rigid body itself is [`Master`] (master.rs); here each cycle's
 //! BCs are turned into its [`MasterControl`] (imposed velocities) and its BC force.
 //!
-//! Motion per cycle (facts §4.2 step 3, §4.4), from the contact forces of the previous cycle:
+//! Motion per cycle (engine.md §4.2 step 3, §4.4), from the contact forces of the previous cycle:
 //! - **No whole-body motion BC** (including no BC at all): the master translates only. A DOF
 //!   (x, y, z) named by a motion BC is displacement-controlled: it moves by the BC increment times
 //!   the direction component on that DOF while the BC runs (nsteps steps), and is locked once it
@@ -267,7 +267,7 @@ impl World {
     }
 
     /// Sets each master's control (imposed velocities) and BC force for this cycle from its
-    /// BCs (facts §4.4), advancing the BC clocks. Called at the start of step 3, before the
+    /// BCs (engine.md §4.4), advancing the BC clocks. Called at the start of step 3, before the
     /// masters move; masters without BCs keep the control they have.
     pub(crate) fn apply_master_bcs(&mut self) {
         if self.bodies.master_bcs.is_empty() {
@@ -483,7 +483,7 @@ fn axis(node: i64) -> Vec3 {
     a
 }
 
-/// GENM LIBRARY placement of one slave (facts §2 GENM LIBRARY): the prototype's corners, given
+/// GENM LIBRARY placement of one slave (deck-format.md GENM LIBRARY): the prototype's corners, given
 /// relative to the master centroid, are scaled by `scale`, turned by the rotation vector
 /// `rotation` (radians; a rotation by its length about its direction) and placed about the
 /// master centroid `at`. The slave's material is the master's; `prototype` is its slavetype.

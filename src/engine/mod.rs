@@ -1,11 +1,11 @@
 //! World state (blocks, masters, planes, materials, contacts) and one cycle: neighbour search →
-//! contacts → force law → integration (facts §4.2).
+//! contacts → force law → integration (engine.md §4.2).
 //!
 //! The engine knows no deck text, and it is the only code that changes physical state: the
 //! world's parts are private to it, commands call its methods, outputs read its accessors.
 //!
 //! - **Setup**: [`World::new`]`(InitParams, &[MaterialSpec], &[ContactSpec])` derives DT,
-//!   AA1–AA4, TOLCTC, K1 (facts §4.1, params.rs: the one home of each formula);
+//!   AA1–AA4, TOLCTC, K1 (engine.md §4.1, params.rs: the one home of each formula);
 //!   `add_block(BlockSpec)`, `copy_blocks` (CBLK), `add_plane` (ABND), `set_plane_bcs` (MBND),
 //!   `remove_plane` (EBND), `add_master(MasterSpec, slave BlockSpecs)` /
 //!   `add_master_from_blocks` with their BCs (GENM; `set_master_bcs` for MBLK/CMBC,

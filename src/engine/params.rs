@@ -1,4 +1,4 @@
-//! INIT's numbers, the constants the original derives from them (facts §4.1), materials and the
+//! INIT's numbers, the constants the original derives from them (engine.md §4.1), materials and the
 //! pair table.
 
 use crate::contact::CpMethod;
@@ -19,11 +19,11 @@ pub struct Params {
     /// Verlet skin of the neighbour lists (default TOLCTC: the original's re-detection rhythm,
     /// a cell being re-detected after TOLCTC/2 of motion).
     pub skin: f64,
-    /// Use the original's rough update between full checks (facts §4.5); `false` runs a full,
+    /// Use the original's rough update between full checks (engine.md §4.5); `false` runs a full,
     /// warm-started check of every candidate pair every cycle.
     pub rough_update: bool,
     /// CNFG PROBLEMDIMENSION 2D: blocks move in the x–z plane and turn about y only (the
-    /// corner placement of facts §4.8 is the generator's business).
+    /// corner placement of engine.md §4.8 is the generator's business).
     pub two_d: bool,
     /// Run guards.
     pub guard: GuardParams,
@@ -54,7 +54,7 @@ impl Default for GuardParams {
 /// Which law the world uses (serialisable choice; each variant implements `ContactLaw`).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub enum LawKind {
-    /// The original's law (facts §4.7): Fn = kn·d + K1·d^POWER2, capped dashpots. The default.
+    /// The original's law (engine.md §4.7): Fn = kn·d + K1·d^POWER2, capped dashpots. The default.
     #[default]
     Bloks3d,
     /// The thesis's linear law (Eq. 2.8) with a plain linear dashpot Fd = AA3·vn (no cap) and
@@ -76,7 +76,7 @@ pub struct Model {
 }
 
 impl Model {
-    /// The smallest material density (CHNG's ρmin, facts §2 CHNG).
+    /// The smallest material density (CHNG's ρmin, deck-format.md CHNG).
     pub fn min_density(&self) -> f64 {
         self.materials
             .iter()
@@ -85,7 +85,7 @@ impl Model {
     }
 }
 
-/// What INIT gives the engine (facts §2 INIT, records 4, 5, 7 and 8).
+/// What INIT gives the engine (deck-format.md INIT, records 4, 5, 7 and 8).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct InitParams {
     /// Gravity (m/s²); |g| must be nonzero.
@@ -124,7 +124,7 @@ pub struct Material {
 }
 
 /// Contact properties of one material pair (INIT record 3): stiffnesses and tan φ, plus the
-/// derived K1 of the nonlinear term (facts §4.1).
+/// derived K1 of the nonlinear term (engine.md §4.1).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct PairProps {
     /// Normal stiffness kn (N/m per contact point).
@@ -133,7 +133,7 @@ pub struct PairProps {
     pub ks: f64,
     /// tan φ, used directly as the friction coefficient.
     pub tan_phi: f64,
-    /// K1 = 2·kn·(0.1·BSIZAV)^(1−POWER2)·(0.05/FRAC) (facts §4.1).
+    /// K1 = 2·kn·(0.1·BSIZAV)^(1−POWER2)·(0.05/FRAC) (engine.md §4.1).
     pub k1: f64,
 }
 
@@ -158,7 +158,7 @@ impl PairTable {
     }
 }
 
-/// K1 of the original's nonlinear normal term (facts §4.1).
+/// K1 of the original's nonlinear normal term (engine.md §4.1).
 pub fn k1_of(kn: f64, bsizav: f64, power2: f64, frac: f64) -> f64 {
     2.0 * kn * (0.1 * bsizav).powf(1.0 - power2) * (0.05 / frac)
 }
@@ -211,7 +211,7 @@ pub struct ContactSpec {
 }
 
 impl PairProps {
-    /// The pair's properties with K1 derived from INIT's BSIZAV, POWER2 and FRAC (facts §4.1):
+    /// The pair's properties with K1 derived from INIT's BSIZAV, POWER2 and FRAC (engine.md §4.1):
     /// the one place K1 is computed.
     pub fn new(spec: &ContactSpec, init: &InitParams) -> PairProps {
         PairProps {
@@ -223,18 +223,18 @@ impl PairProps {
     }
 }
 
-/// The time step DT = FRAC·2·√(ρ·BSIZMN³/kn) (facts §4.1: INIT with ρ0; CHNG TIMESTEP with the
+/// The time step DT = FRAC·2·√(ρ·BSIZMN³/kn) (engine.md §4.1: INIT with ρ0; CHNG TIMESTEP with the
 /// smallest density).
 pub fn time_step(frac: f64, rho: f64, bsizmn: f64, kn: f64) -> f64 {
     frac * 2.0 * (rho * bsizmn.powi(3) / kn).sqrt()
 }
 
-/// The contact tolerance TOLCTC = 0.4·FRAC·ESIZMN (facts §4.1).
+/// The contact tolerance TOLCTC = 0.4·FRAC·ESIZMN (engine.md §4.1).
 pub fn contact_tolerance(frac: f64, esizmn: f64) -> f64 {
     0.4 * frac * esizmn
 }
 
-/// Constants derived from INIT (facts §4.1); CHNG changes some of them.
+/// Constants derived from INIT (engine.md §4.1); CHNG changes some of them.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Constants {
     /// Time step DT.
@@ -262,7 +262,7 @@ pub struct Constants {
 }
 
 impl Constants {
-    /// Derives the constants from INIT and the material/pair tables (facts §4.1): kn00, ks00
+    /// Derives the constants from INIT and the material/pair tables (engine.md §4.1): kn00, ks00
     /// are pair (0,0), ρ0 is material 0's density.
     pub fn derive(init: &InitParams, rho0: f64, kn00: f64, ks00: f64) -> Self {
         let dt = time_step(init.frac, rho0, init.bsizmn, kn00);
@@ -291,18 +291,18 @@ impl Constants {
     }
 }
 
-/// ω = √(kn00/(ρ0·BSIZAV³)) of facts §4.1.
+/// ω = √(kn00/(ρ0·BSIZAV³)) of engine.md §4.1.
 fn omega_ref(init: &InitParams, rho0: f64, kn00: f64) -> f64 {
     (kn00 / (rho0 * init.bsizav.powi(3))).sqrt()
 }
 
-/// AA1, AA2 from GLDGRT (facts §4.1): α = 2·GLDGRT·ω, AA1 = 1 − α·DT/2, AA2 = 1/(1 + α·DT/2).
+/// AA1, AA2 from GLDGRT (engine.md §4.1): α = 2·GLDGRT·ω, AA1 = 1 − α·DT/2, AA2 = 1/(1 + α·DT/2).
 pub fn global_damping(init: &InitParams, rho0: f64, kn00: f64, dt: f64) -> (f64, f64) {
     let alpha = 2.0 * init.gldgrt * omega_ref(init, rho0, kn00);
     (1.0 - alpha * dt / 2.0, 1.0 / (1.0 + alpha * dt / 2.0))
 }
 
-/// AA3, AA4 from CTDGRT (facts §4.1): β = CTDGRT·2/ω, AA3 = β·kn00, AA4 = β·ks00.
+/// AA3, AA4 from CTDGRT (engine.md §4.1): β = CTDGRT·2/ω, AA3 = β·kn00, AA4 = β·ks00.
 pub fn contact_damping(init: &InitParams, rho0: f64, kn00: f64, ks00: f64) -> (f64, f64) {
     let beta = init.ctdgrt * 2.0 / omega_ref(init, rho0, kn00);
     (beta * kn00, beta * ks00)
@@ -314,7 +314,7 @@ mod tests {
 
     #[test]
     fn pair_index_is_lower_triangle_by_rows() {
-        // facts §2 INIT record 3: (0,0) (1,0) (1,1) (2,0) (2,1) (2,2)
+        // deck-format.md INIT record 3: (0,0) (1,0) (1,1) (2,0) (2,1) (2,2)
         assert_eq!(PairTable::index(0, 0), 0);
         assert_eq!(PairTable::index(1, 0), 1);
         assert_eq!(PairTable::index(0, 1), 1);

@@ -1,10 +1,10 @@
 //! Planes (ABND boundaries): infinite half-spaces in the contact pipeline, moved by their
-//! boundary conditions (facts §2 ABND, §4.2 step 5).
+//! boundary conditions (deck-format.md ABND, §4.2 step 5).
 
 use crate::geom::Vec3;
 use serde::{Deserialize, Serialize};
 
-/// How a plane boundary condition moves it (facts §2 ABND: ftype).
+/// How a plane boundary condition moves it (deck-format.md ABND: ftype).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub enum PlaneMotionKind {
     /// ftype 0: speed·DT·d per step.
@@ -22,7 +22,7 @@ pub enum PlaneMotionKind {
 }
 
 /// One whole-plane translation BC. It runs while `nsteps ≥ 0`, decrementing each step, so it
-/// runs nsteps+1 steps (facts §4.2 step 5).
+/// runs nsteps+1 steps (engine.md §4.2 step 5).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct PlaneBc {
     /// Direction (not normalised, as in the original).

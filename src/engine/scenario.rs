@@ -1,7 +1,7 @@
 //! Procedural test and benchmark systems: random convex polyhedra of about 24 corners dropped
 //! into a box of five planes (the layout of `examples/perf-drop1000.deck`: 0.03–0.045 m stones,
 //! kn 2e7, ks 1e7, tan φ 0.6, CTDGRT 0.2, POWER2 1) but FRAC 0.05: the deck's 0.15 sizes DT for a
-//! cube of BSIZMN (facts §4.1), four times heavier than these stones, and is unstable with them
+//! cube of BSIZMN (engine.md §4.1), four times heavier than these stones, and is unstable with them
 //! (the energy guard stops it). Seeded (ChaCha8): the same seed
 //! gives the same pile, bit for bit.
 

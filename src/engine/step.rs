@@ -1,4 +1,4 @@
-//! One cycle (facts §4.2), as named phases over the world's parts: loads due, time, masters,
+//! One cycle (engine.md §4.2), as named phases over the world's parts: loads due, time, masters,
 //! integration, planes, elimination, neighbour search, detection and forces, force
 //! accumulation, guards.
 
@@ -100,7 +100,7 @@ fn eliminate_outside(
 }
 
 impl World {
-    /// One cycle in the order of facts §4.2.
+    /// One cycle in the order of engine.md §4.2.
     pub fn step(&mut self) -> Result<(), EngineError> {
         let t_start = std::time::Instant::now();
         let c = self.clock.cycle;

@@ -28,7 +28,7 @@ use serde::{Deserialize, Serialize};
 use std::sync::Arc;
 
 /// A pending AFRC request: at `cycle` the vector is added permanently to the block's constant
-/// force or moment (facts §2 AFRC).
+/// force or moment (deck-format.md AFRC).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ScheduledLoad {
     /// Block index.
@@ -41,7 +41,7 @@ pub struct ScheduledLoad {
     pub vector: Vec3,
 }
 
-/// An elimination: a block whose centroid left the elimination limits (facts §4.2 step 7).
+/// An elimination: a block whose centroid left the elimination limits (engine.md §4.2 step 7).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Elimination {
     /// Total cycle count when it happened.
@@ -52,7 +52,7 @@ pub struct Elimination {
     pub position: Vec3,
 }
 
-/// AFDM: at `cycle` the block's constant force is replaced by `force` (facts §2, liwei).
+/// AFDM: at `cycle` the block's constant force is replaced by `force` (deck-format.md, liwei).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ForceReplace {
     /// Block.
@@ -347,7 +347,7 @@ impl<'de> Deserialize<'de> for World {
 
 impl World {
     /// A new world from INIT: materials (E, ν, unit weight γ; ρ = γ/|g|) and the pair table
-    /// (kn, ks, tan φ per pair, lower triangle by rows). Derives the constants of facts §4.1.
+    /// (kn, ks, tan φ per pair, lower triangle by rows). Derives the constants of engine.md §4.1.
     pub fn new(
         init: InitParams,
         materials: &[MaterialSpec],
@@ -501,7 +501,7 @@ impl World {
         Ok(self.bodies.blocks.len() - 1)
     }
 
-    /// Makes a master block of the given individual blocks (facts §2 GENM, §4.4); its material
+    /// Makes a master block of the given individual blocks (deck-format.md GENM, §4.4); its material
     /// is `material`. Returns its index. It starts with [`MasterControl::default`].
     pub fn add_master_of_blocks(
         &mut self,
@@ -859,7 +859,7 @@ mod tests {
 
     #[test]
     fn contactprop_of_pair_00_rescales_dt_aa3_aa4() {
-        // facts §2 CHNG CONTACTPROP: s = √(kn_old/kn_new); DT·s, AA3/s, AA4·s·ks_new/ks_old.
+        // deck-format.md CHNG CONTACTPROP: s = √(kn_old/kn_new); DT·s, AA3/s, AA4·s·ks_new/ks_old.
         let mut w = world();
         let c0 = w.model.params.consts.clone();
         w.set_contact_props(0, 0, &pair(4e8, 1e8, 0.7))
@@ -898,7 +898,7 @@ mod tests {
 
     #[test]
     fn block_outside_the_limits_is_eliminated_and_logged() {
-        // facts §4.1: limits BSIZE/2 inside each face of [0, 20]³, i.e. [1, 19]³.
+        // engine.md §4.1: limits BSIZE/2 inside each face of [0, 20]³, i.e. [1, 19]³.
         let mut w = world();
         w.add_block(spec(Vec3::new(5.0, 5.0, 5.0), 0))
             .expect("block");
@@ -914,7 +914,7 @@ mod tests {
 
     #[test]
     fn afrc_load_is_added_at_its_cycle() {
-        // facts §2 AFRC: at the cycle the vector is added permanently to the constant force.
+        // deck-format.md AFRC: at the cycle the vector is added permanently to the constant force.
         let mut w = world();
         let i = w
             .add_block(spec(Vec3::new(5.0, 5.0, 10.0), 0))
@@ -938,7 +938,7 @@ mod tests {
 
     #[test]
     fn skct_skips_contacts_between_the_materials() {
-        // facts §2 SKCT: full detection skips those material pairs, in either order.
+        // deck-format.md SKCT: full detection skips those material pairs, in either order.
         for skip in [false, true] {
             let mut w = world();
             w.add_plane(0, Vec3::new(5.0, 5.0, 5.0), Vec3::z(), vec![])
@@ -1015,7 +1015,7 @@ mod tests {
 
     #[test]
     fn first_step_halving_at_every_runn_but_not_after_rrst() {
-        // facts §4.3: at c = 0 of every RUNN the new velocity is halved, unless RRST was run.
+        // engine.md §4.3: at c = 0 of every RUNN the new velocity is halved, unless RRST was run.
         let mut w = world();
         let i = w
             .add_block(spec(Vec3::new(5.0, 5.0, 10.0), 0))
@@ -1040,7 +1040,7 @@ mod tests {
 
     #[test]
     fn two_d_mode_keeps_motion_in_the_x_z_plane() {
-        // facts §4.8: y motion and x/z rotation are zeroed.
+        // engine.md §4.8: y motion and x/z rotation are zeroed.
         let mut w = world();
         w.model.params.two_d = true;
         let i = w

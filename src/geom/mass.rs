@@ -1,6 +1,6 @@
 //! Exact mass properties of a convex polyhedron: volume, centroid, inertia tensor, principal
 //! moments and axes. Faces are fan-triangulated and each triangle forms a tetrahedron with an
-//! interior reference point (the divergence-theorem integrals BLOKS3D evaluates; facts §4.3).
+//! interior reference point (the divergence-theorem integrals BLOKS3D evaluates; engine.md §4.3).
 //! Values are per unit density: multiply by ρ for the block's mass and inertia.
 
 use super::{Mat3, Polyhedron, Vec3};

@@ -1,5 +1,5 @@
 //! A convex polyhedron with the topology BLOKS3D keeps for every block and library prototype
-//! (facts §3.1): corners, faces (counter-clockwise seen from outside), edges numbered by first
+//! (shapes.md §1): corners, faces (counter-clockwise seen from outside), edges numbered by first
 //! appearance, and each corner's neighbour corners.
 
 use super::Vec3;
@@ -23,7 +23,7 @@ pub struct Polyhedron {
 
 impl Polyhedron {
     /// Builds the polyhedron from corners and faces, deriving edges, edge faces and corner
-    /// neighbours the way the original derives them from a library entry (facts §3.1).
+    /// neighbours the way the original derives them from a library entry (shapes.md §1).
     pub fn from_faces(corners: Vec<Vec3>, faces: Vec<Vec<usize>>) -> Self {
         let mut edges: Vec<[usize; 2]> = Vec::new();
         let mut edge_faces: Vec<[usize; 2]> = Vec::new();

@@ -1,11 +1,11 @@
 //! Gradations: AREMA bands (thesis Table 2.1), the 0.45-power maximum-density line (Eq. 2.1
 //! with n = 0.45), the characteristic gradation curves a–f (§5.2, Table 5.1), curves given in
-//! INIT (facts §2 INIT record 6), and block-size sampling so that the generated **mass**
+//! INIT (deck-format.md INIT record 6), and block-size sampling so that the generated **mass**
 //! follows the curve.
 //!
 //! Sizes are in metres. A gradation is a list of sieve sizes with the cumulative mass fraction
 //! passing each (0–1), interpolated linearly in size between points, as the original reads
-//! the INIT table (facts §2 GENB LIBRARY).
+//! the INIT table (deck-format.md GENB LIBRARY).
 //!
 //! **Block size and sieve opening.** GENB LIBRARY multiplies the prototype corners by the
 //! block size s. The libraries in `libraries/` are normalised so that a prototype's *sieve
@@ -47,7 +47,7 @@ pub struct Gradation {
 }
 
 impl Gradation {
-    /// A gradation from INIT-style points (`size cumfrac`, facts §2 INIT record 6): sizes
+    /// A gradation from INIT-style points (`size cumfrac`, deck-format.md INIT record 6): sizes
     /// strictly ascending and positive-or-zero, fractions non-decreasing in [0, 1], the last 1.
     pub fn from_points(sizes: &[f64], cumfrac: &[f64]) -> Result<Gradation, GradationError> {
         if sizes.len() != cumfrac.len() {
@@ -397,7 +397,7 @@ impl SizeSampler {
     }
 }
 
-/// The original's GENB LIBRARY size rule (facts §2): p uniform in [0, 1]; the first point i
+/// The original's GENB LIBRARY size rule (deck-format.md): p uniform in [0, 1]; the first point i
 /// with p ≤ cumfrac[i]; size = SIZ[0] if i = 0, else linear between points i−1 and i. Its
 /// sizes follow the curve by **number**, not mass.
 pub fn sample_by_count(g: &Gradation, rng: &mut impl Rng) -> f64 {

@@ -1,6 +1,6 @@
 //! The original program's files, so existing post-processing keeps working:
-//! - the **output file**, which gets a contact print every NPRINT (facts §5.1);
-//! - the **plot file**, which gets a block print every NPLOT (facts §5.2);
+//! - the **output file**, which gets a contact print every NPRINT (outputs.md (the original's files));
+//! - the **plot file**, which gets a block print every NPLOT (outputs.md (the original's files));
 //! - `vect.txt`, contact points and forces, the input of the thesis's MATLAB script "Read in
 //!   DEM Output" (appendix C.1; the layout of the C copy's OTSC file without its `stage-k` lines);
 //! - `v3d.dat`, block corners, the `csvread` input of "Particle Visualization" (appendix C.3;
@@ -15,10 +15,10 @@ use std::fs;
 use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};
 
-/// The output file's contact-print header line (facts §5.1).
+/// The output file's contact-print header line (outputs.md (the original's files)).
 pub const CONTACT_HEADER: &str =
     "ITEM: A B gap slipped CP->N CP->P Fns Fss[3] num_cntpnt overlap pnt[3] Fnc Fsc[3] force";
-/// The plot file's per-block caption line (facts §5.2).
+/// The plot file's per-block caption line (outputs.md (the original's files)).
 pub const ELEMENT_LINE: &str =
     "Element: id mass type centriod[3] minertia[3] princpdir[3][3] velocity[2][3] vertex[n][3]";
 
@@ -56,7 +56,7 @@ fn triple(v: crate::geom::Vec3, sep: &str) -> String {
 }
 
 /// One contact print of the output file: the header, then every real contact in directory
-/// order (facts §5.1). Per point with overlap ≥ 0 the forces print as `%f` zeros.
+/// order (outputs.md (the original's files)). Per point with overlap ≥ 0 the forces print as `%f` zeros.
 pub fn write_contacts(w: &mut impl Write, s: &Snapshot) -> io::Result<()> {
     writeln!(w, "{CONTACT_HEADER}")?;
     for c in s.real_contacts() {
@@ -88,11 +88,11 @@ pub fn write_contacts(w: &mut impl Write, s: &Snapshot) -> io::Result<()> {
     Ok(())
 }
 
-/// One plot print (facts §5.2): `ITEMS: PARTICLES`, the live block count, then per block the
+/// One plot print (outputs.md (the original's files)): `ITEMS: PARTICLES`, the live block count, then per block the
 /// caption line, `id,mass,type` (id = index + 1), centroid, principal moments, the three
 /// principal axes, velocity, angular velocity and the corners, comma-separated with 16
 /// decimals. In 2-D mode the first half of the corners is written twice, the second time at
-/// y + 0.001 (facts §4.8).
+/// y + 0.001 (engine.md §4.8).
 pub fn write_plot(w: &mut impl Write, s: &Snapshot) -> io::Result<()> {
     writeln!(w, "ITEMS: PARTICLES")?;
     writeln!(w, "{}", s.blocks.len())?;
@@ -163,7 +163,7 @@ pub fn write_v3d(w: &mut impl Write, s: &Snapshot) -> io::Result<()> {
     Ok(())
 }
 
-/// The closing line of the output file: `Time Step:` and DT with 18 decimals (facts §5.1).
+/// The closing line of the output file: `Time Step:` and DT with 18 decimals (outputs.md (the original's files)).
 pub fn write_time_step(w: &mut impl Write, dt: f64) -> io::Result<()> {
     writeln!(w, "Time Step: {}", c_fixed(dt, 18, 0))
 }
@@ -288,11 +288,11 @@ impl LegacyFiles {
     }
 }
 
-/// Readers written from the appendix C MATLAB scripts' reading logic (and from facts §5 for the
+/// Readers written from the appendix C MATLAB scripts' reading logic (and from outputs.md (the original's files) for the
 /// output and plot files), used by the tests to prove the files parse as those scripts parse
 /// them.
 /// Readers of the original's files, written from the appendix C scripts' reading logic (and
-/// facts §5.1–5.2): for tests, and for comparing with legacy BLOKS3D outputs.
+/// outputs.md (the original's files)): for tests, and for comparing with legacy BLOKS3D outputs.
 #[allow(missing_docs)]
 pub mod readers {
     /// One `vect.txt` record as the C.1 script reads it with `fscanf`.
@@ -456,7 +456,7 @@ pub mod readers {
             .map_err(|v: Vec<f64>| format!("{what}: expected {N} values, found {}", v.len()))
     }
 
-    /// Reads every contact print of an output file (facts §5.1 layout, one item per line).
+    /// Reads every contact print of an output file (outputs.md (the original's files) layout, one item per line).
     pub fn read_output(text: &str) -> Result<Vec<Vec<OutContact>>, String> {
         let mut prints = Vec::new();
         let mut lines = text.lines().peekable();
@@ -503,7 +503,7 @@ pub mod readers {
     /// One block of a plot print: id, mass, type, the 7 fixed rows, and the corners.
     pub type PlotBlock = (i64, f64, i64, Vec<[f64; 3]>, Vec<[f64; 3]>);
 
-    /// Reads every plot print of a plot file (facts §5.2); the corner count of a type comes from
+    /// Reads every plot print of a plot file (outputs.md (the original's files)); the corner count of a type comes from
     /// the library, as for any reader of this file.
     pub fn read_plot(
         text: &str,
@@ -564,7 +564,7 @@ mod tests {
         );
     }
 
-    /// The output file's print (facts §5.1): only the real contact, its fields in order, the
+    /// The output file's print (outputs.md (the original's files)): only the real contact, its fields in order, the
     /// point without penetration printed as `%f` zeros, and the force on B = Fnc·n − Fsc.
     #[test]
     fn output_file_print_parses() {
@@ -593,7 +593,7 @@ mod tests {
         assert_eq!(c.points[3].4, [0.0; 3]);
     }
 
-    /// The plot file (facts §5.2): count, id = index + 1, mass, type = nbtype + 1, 7 rows,
+    /// The plot file (outputs.md (the original's files)): count, id = index + 1, mass, type = nbtype + 1, 7 rows,
     /// then the corners; 2-D mode writes the first half of the corners twice.
     #[test]
     fn plot_file_print_parses() {

@@ -2,13 +2,13 @@
 //!
 //! The engine fills a [`Snapshot`] at an NPRINT or NPLOT event; the writers in `io::vtk`,
 //! `io::legacy`, `io::csv_out` and `io::runlog` are pure functions of it. Indices are the
-//! original's, 0-based (facts §0): block slots, master and boundary (plane) indices, materials,
+//! original's, 0-based (deck-format.md): block slots, master and boundary (plane) indices, materials,
 //! library prototypes. Units are SI.
 
 use crate::geom::Vec3;
 use serde::{Deserialize, Serialize};
 
-/// What a contact's A or B is (the original's `Aflag`/`Bflag`, facts §5.1).
+/// What a contact's A or B is (the original's `Aflag`/`Bflag`, outputs.md (the original's files)).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum BodyKind {
     /// An individual block (flag 0).
@@ -70,7 +70,7 @@ pub struct BlockView {
 }
 
 impl BlockView {
-    /// The plot file's type: nbtype + 1 for rigid blocks, |nbtype| for deformable ones (facts §5.2).
+    /// The plot file's type: nbtype + 1 for rigid blocks, |nbtype| for deformable ones (outputs.md (the original's files)).
     pub fn legacy_type(&self) -> i32 {
         if self.shape >= 0 {
             self.shape + 1
@@ -95,7 +95,7 @@ impl BlockView {
 pub struct ContactPointView {
     /// Position on the common plane (global).
     pub point: Vec3,
-    /// Signed overlap: negative means penetration (facts §4.6).
+    /// Signed overlap: negative means penetration (engine.md §4.6).
     pub overlap: f64,
     /// Normal force at the point, Fnc (N, ≥ 0 when pressing).
     pub normal_force: f64,
@@ -104,7 +104,7 @@ pub struct ContactPointView {
 }
 
 impl ContactPointView {
-    /// True when the point penetrates (overlap < 0) and so carries force (facts §5.1).
+    /// True when the point penetrates (overlap < 0) and so carries force (outputs.md (the original's files)).
     pub fn penetrates(&self) -> bool {
         self.overlap < 0.0
     }
@@ -123,9 +123,9 @@ pub struct ContactView {
     pub b_kind: BodyKind,
     /// A real contact (gap < 0 at the last detection); potential contacts are not written.
     pub real: bool,
-    /// Gap across the common plane, negative for overlap (facts §4.5).
+    /// Gap across the common plane, negative for overlap (engine.md §4.5).
     pub gap: f64,
-    /// The shear force reached the Coulomb cap (facts §4.7).
+    /// The shear force reached the Coulomb cap (engine.md §4.7).
     pub slipped: bool,
     /// Common-plane unit normal, from A towards B.
     pub normal: Vec3,
@@ -141,7 +141,7 @@ pub struct ContactView {
 
 impl ContactView {
     /// Force on B at point `k`: Fnc·n − Fsc, or zero when the point does not penetrate
-    /// (facts §5.1, §4.7: A receives Fsc − Fnc·n, B the opposite).
+    /// (outputs.md (the original's files), §4.7: A receives Fsc − Fnc·n, B the opposite).
     pub fn force_on_b(&self, k: usize) -> Vec3 {
         let p = &self.points[k];
         if p.penetrates() {
@@ -209,7 +209,7 @@ pub struct PlaneView {
     pub material: usize,
     /// A point on the plane.
     pub point: Vec3,
-    /// The plane normal as given (the original does not normalise it, facts §2 ABND).
+    /// The plane normal as given (the original does not normalise it, deck-format.md ABND).
     pub normal: Vec3,
     /// Velocity of the plane (from its boundary conditions; zero when fixed).
     pub velocity: Vec3,
@@ -224,7 +224,7 @@ pub struct Snapshot {
     pub time: f64,
     /// Time step DT (s).
     pub dt: f64,
-    /// 2-D mode (CNFG PROBLEMDIMENSION 2D; facts §4.8).
+    /// 2-D mode (CNFG PROBLEMDIMENSION 2D; engine.md §4.8).
     pub two_d: bool,
     /// Lower corner of the domain box (the cell grid: 0,0,0).
     pub domain_min: Vec3,
@@ -574,7 +574,7 @@ mod tests {
         assert!((b.kinetic_energy() - expect).abs() < 1e-15);
     }
 
-    /// Force on B = Fnc·n − Fsc (facts §5.1); action and reaction cancel over A and B.
+    /// Force on B = Fnc·n − Fsc (outputs.md (the original's files)); action and reaction cancel over A and B.
     #[test]
     fn force_on_b_and_resultants_balance() {
         let s = two_cubes();
@@ -615,7 +615,7 @@ mod tests {
     }
 
     /// A block–wall contact: the plane gets the force on B, the block its opposite, and the
-    /// moment about the block centroid is r × F (facts §4.7 loads).
+    /// moment about the block centroid is r × F (engine.md §4.7 loads).
     #[test]
     fn wall_contact_resultants() {
         let mut s = two_cubes();

@@ -245,7 +245,7 @@ pub fn write_blocks(w: &mut impl Write, s: &Snapshot) -> io::Result<()> {
 }
 
 /// The contacts part: a vertex per contact point of every real contact, with the force on B
-/// (Fnc·n − Fsc, facts §5.1), its normal part Fnc·n and shear part −Fsc, their magnitudes, the
+/// (Fnc·n − Fsc, outputs.md (the original's files)), its normal part Fnc·n and shear part −Fsc, their magnitudes, the
 /// point's overlap, and the pair (A, B, flags, slipped) as point data.
 pub fn write_contacts(w: &mut impl Write, s: &Snapshot) -> io::Result<()> {
     let mut g = Grid::new();

@@ -1,4 +1,4 @@
-//! Library files in the original program's layout (facts §3.1–3.2): particle prototypes and
+//! Library files in the original program's layout (shapes.md §1): particle prototypes and
 //! master prototypes, read with the original's free-format rules and written so the original
 //! program reads them back.
 //!
@@ -47,7 +47,7 @@ pub struct LibraryError {
     pub msg: String,
 }
 
-/// One particle prototype (facts §3.1). `shape.neighbours` holds the neighbour lists as read.
+/// One particle prototype (shapes.md §1). `shape.neighbours` holds the neighbour lists as read.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ParticlePrototype {
     /// The caption line (free text).
@@ -79,7 +79,7 @@ impl ParticlePrototype {
 
 /// Most corners per face in the prototypes we write. Two convex faces in contact give at most
 /// as many contact points as their corner counts added, and the original has room for 20
-/// (unchecked; facts §4.6), so faces of at most 10 corners are safe.
+/// (unchecked; engine.md §4.6), so faces of at most 10 corners are safe.
 pub const MAX_FACE_CORNERS: usize = 10;
 
 /// Splits every face of more than `max` corners (≥ 3) into a fan of convex, coplanar pieces
@@ -104,7 +104,7 @@ pub fn split_faces(faces: &[Vec<usize>], max: usize) -> Vec<Vec<usize>> {
     out
 }
 
-/// One slave of a master prototype (facts §3.2).
+/// One slave of a master prototype (shapes.md §1).
 #[derive(Clone, Debug, PartialEq)]
 pub struct MasterSlave {
     /// The slave's particle type (index of a particle prototype for rigid slaves).
@@ -119,7 +119,7 @@ pub struct MasterSlave {
     pub centroid: Vec3,
 }
 
-/// One master prototype (facts §3.2).
+/// One master prototype (shapes.md §1).
 #[derive(Clone, Debug, PartialEq)]
 pub struct MasterPrototype {
     /// Caption line.
@@ -696,7 +696,7 @@ mod tests {
         assert!(e.msg.contains("not planar"), "{e}");
     }
 
-    /// cube.lib (facts §3.1 example, accepted by the original): unit cube, 12 edges, farest √3/2.
+    /// cube.lib (shapes.md §1 example, accepted by the original): unit cube, 12 edges, farest √3/2.
     #[test]
     fn reads_cube_lib() {
         let lib = Library::read(&lib_path("cube.lib")).unwrap();
@@ -766,7 +766,7 @@ mod tests {
         std::fs::read_to_string(lib_path("cube.lib")).unwrap()
     }
 
-    /// nedgep must equal the derived edge count (facts §3.1); the error names line and column.
+    /// nedgep must equal the derived edge count (shapes.md §1); the error names line and column.
     #[test]
     fn rejects_wrong_edge_count() {
         let t = cube_text().replace("8 6 12", "8 6 11");
@@ -778,7 +778,7 @@ mod tests {
         );
     }
 
-    /// A corner's face count must equal its neighbour count (facts §3.1).
+    /// A corner's face count must equal its neighbour count (shapes.md §1).
     #[test]
     fn rejects_neighbour_count_mismatch() {
         let t = cube_text().replacen("3 1 3 4", "2 1 3", 1);
@@ -853,7 +853,7 @@ mod tests {
         assert!((mass_properties(&back.particles[0].shape).volume - v).abs() < 1e-12);
     }
 
-    /// A master prototype (facts §3.2) round-trips, with destinations and slave centroid.
+    /// A master prototype (shapes.md §1) round-trips, with destinations and slave centroid.
     #[test]
     fn master_prototype_round_trip() {
         let cube = Library::parse("c", &cube_text()).unwrap().particles[0].clone();

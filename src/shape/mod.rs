@@ -1,6 +1,6 @@
 //! Particle shapes from imaging indices (thesis §2.7, §3.1) and library files.
 //!
-//! - [`library`]: the original's library file format (facts §3.1–3.2), read and write.
+//! - [`library`]: the original's library file format (shapes.md §1), read and write.
 //! - [`indices`]: Angularity Index (Eq. 2.33–2.34) and flat & elongated ratio (Eq. 2.32) of 2-D
 //!   outlines, silhouettes and polyhedra.
 //! - [`silhouette`]: binary silhouette PNGs → outlines, and polyhedra → silhouettes.

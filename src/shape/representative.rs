@@ -75,7 +75,7 @@ pub const REPRESENTATIVES: [Representative; 11] = [
 ];
 
 /// Prototypes per library file. GENB LIBRARY in the original picks t = r mod (NPTLIB − 2) and
-/// adds 2 when t > 2 (facts §2), so it needs NPTLIB ≥ 3 and never picks prototypes 3 and 4;
+/// adds 2 when t > 2 (deck-format.md), so it needs NPTLIB ≥ 3 and never picks prototypes 3 and 4;
 /// with 6 prototypes it picks 0, 1, 2 and 5.
 pub const PROTOTYPES_PER_LIBRARY: usize = 6;
 
