@@ -308,6 +308,14 @@ fn command() -> impl Strategy<Value = String> {
                     })
                     .collect::<String>()
             )),
+        // BRKG [b]: n, then 'mat sigma0 d0 m dmin' per line.
+        proptest::collection::vec((int(0, 2), reals(4), tail()), 0..4).prop_map(|v| format!(
+            "BRKG\n{}\n{}",
+            v.len(),
+            v.iter()
+                .map(|(a, r, t)| format!("{a} {r}{t}\n"))
+                .collect::<String>()
+        )),
     ]
 }
 

@@ -5,7 +5,8 @@ use crate::engine::World;
 use crate::engine::body::Other;
 use crate::geom::Vec3;
 use crate::io::snapshot::{
-    BlockView, BodyKind, ContactPointView, ContactView, MasterView, MechMeasures, PlaneView,
+    BlockView, BodyKind, BreakMeasures, ContactPointView, ContactView, MasterView, MechMeasures,
+    PlaneView,
     Snapshot,
 };
 
@@ -26,6 +27,15 @@ pub fn snapshot_of(w: &World, origin: &[Vec3], s: &mut Snapshot) {
                 .chain(&m.plane_wear)
                 .copied()
                 .fold(0.0, f64::max),
+        });
+    }
+    if w.breakage().any() {
+        let b = w.break_state();
+        s.breakage = Some(BreakMeasures {
+            broken_mass: b.broken_mass,
+            fines_mass: b.fines_mass,
+            fines_count: b.fines_count,
+            breaks: b.breaks,
         });
     }
     let init = &w.params().init;

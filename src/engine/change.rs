@@ -4,7 +4,7 @@
 
 use super::body::Other;
 use super::error::EngineError;
-use super::mech::{Hertz, MechState, MechTables, Plastic, Wear};
+use super::mech::{BreakState, BreakTables, Breakage, Hertz, MechState, MechTables, Plastic, Wear};
 #[cfg(any(test, feature = "testkit"))]
 use super::params::LawKind;
 use super::params::{
@@ -449,5 +449,44 @@ impl World {
     /// The world state of the mechanisms: wear work per surface, work totals.
     pub fn mech_state(&self) -> &MechState {
         &self.mech
+    }
+
+    /// BRKG: stones of material `mat` break (breakage.rs) with the Weibull strength of
+    /// [`Breakage`]: σ₀ > 0 (Pa) at size d₀ > 0 (m), modulus m > 0, fines below dmin ≥ 0 (m).
+    /// `seed` seeds every stone's strength stream (`mech::strength_variate`); the last BRKG's
+    /// seed holds for all materials.
+    pub fn set_breakage(&mut self, mat: usize, b: Breakage, seed: u64) -> Result<(), EngineError> {
+        let n = self.model.materials.len();
+        if mat >= n {
+            return Err(EngineError::Setup(format!(
+                "BRKG: material {mat} does not exist ({n} materials)"
+            )));
+        }
+        for (name, v, ok) in [
+            ("sigma0", b.sigma0, b.sigma0 > 0.0),
+            ("d0", b.d0, b.d0 > 0.0),
+            ("m", b.m, b.m > 0.0),
+            ("dmin", b.dmin, b.dmin >= 0.0),
+        ] {
+            if !(ok && v.is_finite()) {
+                let want = if name == "dmin" { "≥ 0" } else { "positive" };
+                return Err(EngineError::Setup(format!(
+                    "BRKG: {name} must be {want} and finite, found {v}"
+                )));
+            }
+        }
+        self.model.brk.set(mat, b);
+        self.model.brk.seed = seed;
+        Ok(())
+    }
+
+    /// The breakage table (BRKG per material, the strength seed).
+    pub fn breakage(&self) -> &BreakTables {
+        &self.model.brk
+    }
+
+    /// The state of breakage: strengths drawn, fragments, breaks, fines.
+    pub fn break_state(&self) -> &BreakState {
+        &self.brk
     }
 }

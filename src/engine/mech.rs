@@ -9,6 +9,9 @@
 //! of the mechanisms ([`MechState`]: wear work booked to each block and plane surface, totals of
 //! frictional and plastic work) and the per-pair state ([`SlotMech`], one per pair slot: the
 //! plastic overlap). All of it is in restarts from format version 3 on (world.rs).
+//!
+//! Breakage (BRKG, per material: [`BreakTables`], [`BreakState`]; the split is breakage.rs)
+//! is in restarts from format version 4 on.
 
 use serde::{Deserialize, Serialize};
 
@@ -137,6 +140,112 @@ impl MechState {
     #[inline]
     pub fn plane(&self, k: usize) -> f64 {
         self.plane_wear.get(k).copied().unwrap_or(0.0)
+    }
+}
+
+/// BRKG for one material: Weibull strength of its stones (docs/mechanisms.md, BRKG).
+///
+/// A stone of size d (equivalent-sphere diameter (6V/π)^(1/3)) survives a characteristic
+/// stress σ with probability P(σ) = exp(−(σ/σ₀(d))^m), σ₀(d) = σ₀·(d/d₀)^(−3/m)
+/// (Weibull 1951; McDowell & Bolton 1998, Eq. 3 and 5).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Breakage {
+    /// σ₀: characteristic strength (Pa, > 0) at size d₀ (37% of such stones survive σ₀).
+    pub sigma0: f64,
+    /// d₀: the size σ₀ is given at (m, > 0).
+    pub d0: f64,
+    /// m: Weibull modulus (> 0).
+    pub m: f64,
+    /// dmin: fragments of a smaller size leave the mechanics as fines (m, ≥ 0).
+    pub dmin: f64,
+}
+
+impl Breakage {
+    /// σ₀(d) = σ₀·(d/d₀)^(−3/m): the characteristic strength at size d (McDowell & Bolton
+    /// 1998, Eq. 5: the Weibull size effect of a volume V ∝ d³).
+    pub fn sigma0_at(&self, d: f64) -> f64 {
+        self.sigma0 * (d / self.d0).powf(-3.0 / self.m)
+    }
+
+    /// The strength of a stone of size d drawn by inverting the survival function at the
+    /// uniform variate u ∈ (0, 1]: P(σ_s) = u ⇔ σ_s = σ₀(d)·(−ln u)^(1/m).
+    pub fn strength(&self, d: f64, u: f64) -> f64 {
+        self.sigma0_at(d) * (-u.ln()).powf(1.0 / self.m)
+    }
+}
+
+/// The breakage table of the model: one optional [`Breakage`] per material, and the seed of
+/// the stones' strength draws.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct BreakTables {
+    /// Per material index (shorter than the material list where later ones have none).
+    pub materials: Vec<Option<Breakage>>,
+    /// Seed of the strength draws: stone i's strength comes from a ChaCha8 stream seeded by
+    /// [`strength_stream_seed`]`(seed, i)` (the session seed of `bloks3d run --seed`).
+    pub seed: u64,
+}
+
+impl BreakTables {
+    /// Whether any material breaks.
+    #[inline]
+    pub fn any(&self) -> bool {
+        self.materials.iter().any(|m| m.is_some())
+    }
+    /// The breakage of material `mat`, if on.
+    #[inline]
+    pub fn get(&self, mat: usize) -> Option<&Breakage> {
+        self.materials.get(mat).and_then(|m| m.as_ref())
+    }
+    /// Sets the breakage of material `mat`.
+    pub(super) fn set(&mut self, mat: usize, b: Breakage) {
+        if self.materials.len() <= mat {
+            self.materials.resize(mat + 1, None);
+        }
+        self.materials[mat] = Some(b);
+    }
+}
+
+/// The seed of stone `block`'s strength stream: SplitMix64 (Steele et al. 2014) of the table
+/// seed and the block index, so each stone's draw depends on nothing else (any thread count,
+/// any order of checks, restarts; block slots are never reused).
+pub fn strength_stream_seed(seed: u64, block: usize) -> u64 {
+    let mut z = seed ^ (block as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+    z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// The uniform variate u ∈ (0, 1] of stone `block`'s strength draw: the first f64 of its
+/// ChaCha8 stream, 1 − U[0, 1).
+pub fn strength_variate(seed: u64, block: usize) -> f64 {
+    use rand::{Rng, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(strength_stream_seed(seed, block));
+    1.0 - rng.random::<f64>()
+}
+
+/// World-level state of breakage (restart format version 4).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct BreakState {
+    /// Each stone's drawn strength σ_s (Pa), by block index (`None`: not drawn yet; drawn at the
+    /// first check of a breakable stone).
+    pub strength: Vec<Option<f64>>,
+    /// Whether the block is a fragment of a broken stone (by block index; shorter where none).
+    pub fragment: Vec<bool>,
+    /// Splits so far.
+    pub breaks: u64,
+    /// Mass of the deck's own stones (not fragments) that have broken (kg).
+    pub broken_mass: f64,
+    /// Fragments smaller than dmin removed as fines: count and mass (kg).
+    pub fines_count: u64,
+    /// Mass of the fines (kg).
+    pub fines_mass: f64,
+}
+
+impl BreakState {
+    /// Whether block `i` is a fragment.
+    pub fn is_fragment(&self, i: usize) -> bool {
+        self.fragment.get(i).copied().unwrap_or(false)
     }
 }
 

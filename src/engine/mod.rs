@@ -34,6 +34,7 @@
 pub mod bc;
 pub mod bodies;
 pub mod body;
+pub mod breakage;
 pub mod change;
 pub mod contacts;
 pub mod detect;

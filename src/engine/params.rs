@@ -73,6 +73,8 @@ pub struct Model {
     pub pairs: PairTable,
     /// The model extensions switched on per material pair (HRTZ, WEAR, PLST; mech.rs).
     pub mech: super::mech::MechTables,
+    /// Breakable stones per material (BRKG; mech.rs, breakage.rs).
+    pub brk: super::mech::BreakTables,
 }
 
 impl Model {

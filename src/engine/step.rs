@@ -175,6 +175,11 @@ impl World {
         if self.model.mech.any() {
             self.contacts.book_mech(&self.bodies, &mut self.mech);
         }
+        // 12b. Breakage (BRKG, breakage.rs): stones loaded beyond their strength split; the
+        // fragments' contacts are detected at the next cycle.
+        if self.model.brk.any() {
+            self.break_stones();
+        }
         let total = self.clock.total_cycles;
         guard::check_overlap(&self.model, &self.bodies, &self.contacts, total)?;
         guard::check_energy(

@@ -15,7 +15,7 @@ use super::integrate::refresh_corners;
 use super::master::Master;
 #[cfg(any(test, feature = "testkit"))]
 use super::master::MasterControl;
-use super::mech::{MechState, MechTables, SlotMech};
+use super::mech::{BreakState, BreakTables, MechState, MechTables, SlotMech};
 use super::params::{
     Constants, ContactSpec, InitParams, LawKind, Material, MaterialSpec, Model, PairProps,
     PairTable, Params,
@@ -160,6 +160,8 @@ pub struct World {
     pub(super) energy: EnergyLedger,
     /// State of the model extensions (wear work of the surfaces, work totals; mech.rs).
     pub(super) mech: MechState,
+    /// State of breakage (strengths drawn, fines; mech.rs, breakage.rs).
+    pub(super) brk: BreakState,
     pub(super) timings: StepTimings,
 }
 
@@ -194,6 +196,13 @@ struct MechRepr {
     tables: MechTables,
     state: MechState,
     slots: Vec<SlotMech>,
+}
+
+/// What format version 4 appends after [`MechRepr`]: the breakage table and its state.
+#[derive(Serialize, Deserialize, Default)]
+struct BreakRepr {
+    tables: BreakTables,
+    state: BreakState,
 }
 
 /// [`WorldRef`] owned, for reading.
@@ -251,6 +260,20 @@ impl World {
         }
     }
 
+    /// The version-4 tail.
+    fn layout_brk(&self) -> BreakRepr {
+        BreakRepr {
+            tables: self.model.brk.clone(),
+            state: self.brk.clone(),
+        }
+    }
+
+    /// Whether the world has no breakage table or state (then the hash leaves the version-4
+    /// tail out).
+    fn brk_is_empty(&self) -> bool {
+        self.model.brk == BreakTables::default() && self.brk == BreakState::default()
+    }
+
     /// Whether the world has no mechanism state at all (no table entry, no wear or plastic
     /// work, no plastic overlap): then its state hash is that of the version-2 layout, so a
     /// legacy deck's fingerprints do not change with the format version.
@@ -269,7 +292,12 @@ impl World {
     /// when the world has no mechanism state (see [`World::state_hash`]).
     pub(super) fn hashed_bytes(&self) -> Vec<u8> {
         let cfg = bincode::config::standard();
-        let r = if self.mech_is_empty() {
+        let r = if !self.brk_is_empty() {
+            bincode::serde::encode_to_vec(
+                (self.layout_base(), self.layout_mech(), self.layout_brk()),
+                cfg,
+            )
+        } else if self.mech_is_empty() {
             bincode::serde::encode_to_vec(self.layout_base(), cfg)
         } else {
             bincode::serde::encode_to_vec((self.layout_base(), self.layout_mech()), cfg)
@@ -280,21 +308,30 @@ impl World {
 }
 
 impl Serialize for World {
-    /// Format version 3: the version-2 fields, then the mechanisms (a tuple in bincode is its
-    /// parts one after the other).
+    /// Format version 4: the version-2 fields, then the mechanisms (version 3), then breakage
+    /// (a tuple in bincode is its parts one after the other).
     fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        (self.layout_base(), self.layout_mech()).serialize(s)
+        (self.layout_base(), self.layout_mech(), self.layout_brk()).serialize(s)
     }
 }
 
 impl<'de> Deserialize<'de> for World {
     /// Reads the layout of the restart version being decoded
-    /// ([`crate::io::restart::decoding_version`]): version 1 and 2 files have no mechanisms.
+    /// ([`crate::io::restart::decoding_version`]): version 1 and 2 files have no mechanisms,
+    /// version 3 files no breakage.
     fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<World, D::Error> {
-        let (r, m) = if crate::io::restart::decoding_version() >= 3 {
-            <(WorldRepr, MechRepr)>::deserialize(d)?
+        let version = crate::io::restart::decoding_version();
+        let (r, m, k) = if version >= 4 {
+            <(WorldRepr, MechRepr, BreakRepr)>::deserialize(d)?
+        } else if version == 3 {
+            let (r, m) = <(WorldRepr, MechRepr)>::deserialize(d)?;
+            (r, m, BreakRepr::default())
         } else {
-            (WorldRepr::deserialize(d)?, MechRepr::default())
+            (
+                WorldRepr::deserialize(d)?,
+                MechRepr::default(),
+                BreakRepr::default(),
+            )
         };
         let mut slots = r.slots;
         if !m.slots.is_empty() {
@@ -315,6 +352,7 @@ impl<'de> Deserialize<'de> for World {
                 materials: r.materials,
                 pairs: r.pairs,
                 mech: m.tables,
+                brk: k.tables,
             },
             bodies: Bodies {
                 blocks: r.blocks,
@@ -340,6 +378,7 @@ impl<'de> Deserialize<'de> for World {
             },
             energy: r.energy,
             mech: m.state,
+            brk: k.state,
             timings: StepTimings::default(),
         })
     }
@@ -405,6 +444,7 @@ impl World {
                 materials: mats,
                 pairs: table,
                 mech: MechTables::default(),
+                brk: BreakTables::default(),
             },
             bodies: Bodies::default(),
             contacts: Contacts {
@@ -418,6 +458,7 @@ impl World {
             clock: Clock::default(),
             energy: Default::default(),
             mech: MechState::default(),
+            brk: BreakState::default(),
             timings: StepTimings::default(),
         })
     }

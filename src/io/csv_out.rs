@@ -29,6 +29,11 @@ pub const MASTERS_HEADER: [&str; 21] = [
     "cycle", "time", "master", "x", "y", "z", "vx", "vy", "vz", "wx", "wy", "wz", "fx", "fy", "fz",
     "mx", "my", "mz", "fx_mean", "fy_mean", "fz_mean",
 ];
+/// Columns `history.csv` gains when the deck makes stones breakable (BRKG; docs/mechanisms.md):
+/// mass of the deck's stones that have broken (kg), mass (kg) and number of the fragments
+/// removed as fines, number of splits. Rows written before breakage was switched on read 0.
+pub const BREAK_COLUMNS: [&str; 4] = ["broken_mass", "fines_mass", "fines_count", "breaks"];
+
 /// Header of `mechanisms.csv` (written only where the deck switches a model extension on:
 /// HRTZ, WEAR, PLST; docs/mechanisms.md).
 pub const MECH_HEADER: [&str; 6] = [
@@ -208,6 +213,27 @@ impl CsvHistory {
         })
     }
 
+    /// Appends `extra` columns to the file's header and `fill` to every row written so far (history.csv when breakage comes on; [`BREAK_COLUMNS`]).
+    pub fn widen(&mut self, extra: &[&str], fill: &str) -> io::Result<()> {
+        self.file.flush()?;
+        let text = fs::read_to_string(&self.path)?;
+        let mut out = String::with_capacity(text.len() + (self.rows as usize + 1) * 16);
+        for (i, l) in text.lines().enumerate() {
+            out.push_str(l);
+            for e in extra {
+                out.push(',');
+                out.push_str(if i == 0 { e } else { fill });
+            }
+            out.push('\n');
+        }
+        let tmp = self.path.with_extension("csv.tmp");
+        fs::write(&tmp, out)?;
+        fs::rename(&tmp, &self.path)?;
+        self.header.extend(extra.iter().map(|e| e.to_string()));
+        self.file = BufWriter::new(fs::OpenOptions::new().append(true).open(&self.path)?);
+        Ok(())
+    }
+
     /// Appends one row (as many values as header columns) and flushes it to the file.
     pub fn append(&mut self, row: &[Value]) -> io::Result<()> {
         if row.len() != self.header.len() {
@@ -303,6 +329,8 @@ pub struct Histories {
     track: Vec<usize>,
     /// `mechanisms.csv`, opened at the first row with mechanisms.
     mech: Option<CsvHistory>,
+    /// Whether `history.csv` has the [`BREAK_COLUMNS`] (from the first row with breakage on).
+    history_brk: bool,
     /// The run folder, and the cycle a resumed run starts from.
     out: PathBuf,
     resumed_at: Option<u64>,
@@ -322,6 +350,7 @@ impl Histories {
             },
             track: track.to_vec(),
             mech: None,
+            history_brk: false,
             out: out.to_path_buf(),
             resumed_at: None,
         })
@@ -329,8 +358,17 @@ impl Histories {
 
     /// Reopens the files of `out` for a restart at cycle `cycle` (rows of later cycles dropped).
     pub fn resume(out: &Path, cycle: u64, track: &[usize]) -> io::Result<Self> {
+        let hpath = out.join("history.csv");
+        let history_brk = fs::read_to_string(&hpath)
+            .ok()
+            .and_then(|t| t.lines().next().map(|h| h.split(',').any(|c| c == BREAK_COLUMNS[0])))
+            .unwrap_or(false);
+        let mut hheader: Vec<&str> = HISTORY_HEADER.to_vec();
+        if history_brk {
+            hheader.extend(BREAK_COLUMNS);
+        }
         Ok(Histories {
-            history: CsvHistory::reopen_at_cycle(&out.join("history.csv"), &HISTORY_HEADER, cycle)?,
+            history: CsvHistory::reopen_at_cycle(&hpath, &hheader, cycle)?,
             masters: CsvHistory::reopen_at_cycle(&out.join("masters.csv"), &MASTERS_HEADER, cycle)?,
             blocks: if track.is_empty() {
                 None
@@ -343,6 +381,7 @@ impl Histories {
             },
             track: track.to_vec(),
             mech: None,
+            history_brk,
             out: out.to_path_buf(),
             resumed_at: Some(cycle),
         })
@@ -350,7 +389,21 @@ impl Histories {
 
     /// Appends the snapshot's rows to every file.
     pub fn record(&mut self, s: &Snapshot) -> io::Result<()> {
-        self.history.append(&history_row(s))?;
+        if s.breakage.is_some() && !self.history_brk {
+            self.history.widen(&BREAK_COLUMNS, "0")?;
+            self.history_brk = true;
+        }
+        let mut row = history_row(s);
+        if self.history_brk {
+            let b = s.breakage.unwrap_or_default();
+            row.extend::<[Value; 4]>([
+                b.broken_mass.into(),
+                b.fines_mass.into(),
+                b.fines_count.into(),
+                b.breaks.into(),
+            ]);
+        }
+        self.history.append(&row)?;
         if let Some(m) = &s.mech {
             if self.mech.is_none() {
                 let path = self.out.join("mechanisms.csv");

@@ -34,9 +34,13 @@ pub const MAGIC: &[u8; 8] = b"BLOKS3DR";
 /// tables, the wear work of the surfaces, the work totals and each pair slot's plastic
 /// overlap; docs/mechanisms.md). A version-1 or 2 payload is read with no mechanisms: the
 /// world's decoder asks [`decoding_version`] which layout it reads.
-pub const FORMAT_VERSION: u32 = 3;
+///
+/// Version 4 (issue 16, BRKG) appends breakage: the per-material Weibull table and its seed,
+/// each stone's drawn strength, which blocks are fragments, and the break and fines counts
+/// (docs/mechanisms.md). A version-1, 2 or 3 payload is read with no breakage.
+pub const FORMAT_VERSION: u32 = 4;
 /// The restart format versions this build reads.
-pub const READS_VERSIONS: [u32; 3] = [1, 2, 3];
+pub const READS_VERSIONS: [u32; 4] = [1, 2, 3, 4];
 
 thread_local! {
     static DECODING: std::cell::Cell<u32> = const { std::cell::Cell::new(FORMAT_VERSION) };

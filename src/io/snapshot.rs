@@ -241,6 +241,22 @@ pub struct Snapshot {
     /// State of the model extensions (HRTZ, WEAR, PLST), where the deck switched any on.
     #[serde(default)]
     pub mech: Option<MechMeasures>,
+    /// State of breakage (BRKG), where the deck made any material breakable.
+    #[serde(default)]
+    pub breakage: Option<BreakMeasures>,
+}
+
+/// Measures of breakage (docs/mechanisms.md, BRKG), the extra columns of `history.csv`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct BreakMeasures {
+    /// Mass of the deck's stones (not fragments) that have broken (kg).
+    pub broken_mass: f64,
+    /// Mass of the fragments removed as fines (kg).
+    pub fines_mass: f64,
+    /// Number of fragments removed as fines.
+    pub fines_count: u64,
+    /// Number of splits.
+    pub breaks: u64,
 }
 
 /// Measures of the model extensions (docs/mechanisms.md), the row of `mechanisms.csv`.
@@ -286,6 +302,7 @@ impl Snapshot {
             masters: Vec::new(),
             planes: Vec::new(),
             mech: None,
+            breakage: None,
         }
     }
 
@@ -536,6 +553,7 @@ pub(crate) mod fixture {
                 velocity: Vec3::zeros(),
             }],
             mech: None,
+            breakage: None,
         }
     }
 }
