@@ -316,6 +316,7 @@ fn pile_hash(threads: usize, steps: u64) -> (String, u64) {
 fn breakage_is_thread_count_independent() {
     let (h1, b1) = pile_hash(1, 1500);
     let (h2, b2) = pile_hash(2, 1500);
+    eprintln!("pile: {b1} splits");
     assert!(b1 > 0, "the pile breaks stones");
     assert_eq!((h1, b1), (h2, b2));
 }
@@ -335,6 +336,7 @@ fn a_break_after_a_round_trip_is_bit_exact() {
     assert_eq!(copy.state_hash_hex(), w.state_hash_hex());
     w.run(1200, |_| true).expect("run");
     copy.run(1200, |_| true).expect("run");
+    eprintln!("round trip: {broken} splits before, {} after", w.break_state().breaks);
     assert!(w.break_state().breaks > broken, "breaks after the round trip");
     assert_eq!(copy.state_hash_hex(), w.state_hash_hex());
     assert_eq!(copy.break_state(), w.break_state());

@@ -148,8 +148,8 @@ fn format_version_1_restart_loads() {
     let p = root().join("tests/data/restart-v1/dropq_0");
     let (h, payload): (_, bloks3d::commands::session::RestartPayload) =
         restart::read(&p).expect("version-1 restart loads");
-    // This build writes version 3 and still reads version 1.
-    assert_eq!(restart::FORMAT_VERSION, 3);
+    // This build writes version 4 and still reads version 1.
+    assert_eq!(restart::FORMAT_VERSION, 4);
     assert!(restart::READS_VERSIONS.contains(&1));
     let w = payload.world.expect("a world");
     assert_eq!(h.blocks, w.block_count());
@@ -305,17 +305,18 @@ fn resume_inside_a_print_interval_writes_the_same_force_means() {
     );
 }
 
-/// The frozen restart of this format version (`tests/data/restart-v3/frozen_40`: two cubes on a
-/// floor inside a RUNN, with pending AFDM and AHFDM requests, live contacts and the model
-/// extensions on: PLST and WEAR state on the cube–floor contacts). Decoding it and encoding it
-/// again must give the file byte for byte: any change of the payload layout (a field added,
-/// moved or retyped anywhere in the world or the interpreter state) fails here, and then the
-/// format version must be raised, with a new fixture for the new version and the old one kept
-/// to test that it still reads.
+/// The frozen restart of this format version (`tests/data/restart-v4/frozen_40`: two cubes on a
+/// floor inside a RUNN, with pending AFDM and AHFDM requests, live contacts, the model
+/// extensions on (PLST and WEAR state on the cube–floor contacts) and breakable stones (BRKG;
+/// the stones' strengths drawn, the break still to come). Decoding it and encoding it again must
+/// give the file byte for byte: any change of the payload layout (a field added, moved or
+/// retyped anywhere in the world or the interpreter state) fails here, and then the format
+/// version must be raised, with a new fixture for the new version and the old one kept to test
+/// that it still reads.
 #[test]
 fn frozen_restart_encodes_back_byte_for_byte() {
     use bloks3d::commands::session::RestartPayload;
-    let p = root().join("tests/data/restart-v3/frozen_40");
+    let p = root().join("tests/data/restart-v4/frozen_40");
     let bytes = std::fs::read(&p).expect("fixture");
     assert_eq!(
         restart::file_version(&p).expect("version"),
@@ -330,6 +331,9 @@ fn frozen_restart_encodes_back_byte_for_byte() {
     assert!(w.mechanisms().any(), "the fixture has mechanisms");
     assert!(w.mech_state().plastic_work > 0.0 && w.mech_state().friction_work > 0.0);
     assert!(w.slots().iter().any(|s| s.mech.plastic > 0.0));
+    assert!(w.breakage().any(), "the fixture has breakage");
+    assert!(w.break_state().strength.iter().any(|s| s.is_some()));
+    assert_eq!(w.break_state().breaks, 0);
     assert_eq!(h.state_hash, w.state_hash_hex());
     let again = restart::encode(&p, &h, &payload).expect("encode");
     assert!(
@@ -337,6 +341,71 @@ fn frozen_restart_encodes_back_byte_for_byte() {
         "the restart payload encoding changed: raise restart::FORMAT_VERSION, keep reading the \
          old version, and freeze a new fixture"
     );
+}
+
+/// The frozen restart of format version 3 (model extensions, before breakage) still reads: its
+/// world has its mechanisms and no breakage, and its state hash is the one it was written with.
+#[test]
+fn format_version_3_restart_reads_without_breakage() {
+    use bloks3d::commands::session::RestartPayload;
+    let p = root().join("tests/data/restart-v3/frozen_40");
+    assert_eq!(restart::file_version(&p).expect("version"), 3);
+    assert!(restart::READS_VERSIONS.contains(&3));
+    let (h, payload): (_, RestartPayload) = restart::read(&p).expect("version 3 reads");
+    let w = payload.world.expect("a world");
+    assert!(w.mechanisms().any());
+    assert!(!w.breakage().any());
+    assert_eq!(w.break_state(), &bloks3d::engine::mech::BreakState::default());
+    assert_eq!(h.state_hash, w.state_hash_hex());
+}
+
+/// A break inside a RUNN (BRKG) resumes bit-exactly from the frozen version-4 restart written
+/// before it: the same final state and the same history.csv (with its breakage columns) and
+/// mechanisms.csv as an uninterrupted run.
+#[test]
+fn break_inside_a_runn_resumes_bit_exactly_from_a_restart_before_it() {
+    let tmp = tempfile::tempdir().unwrap();
+    let deck = root().join("tests/data/restart-v4/frozen.deck");
+    let straight = tmp.path().join("straight");
+    let (code, out, err) = run_cmd(&[
+        "run",
+        deck.to_str().unwrap(),
+        "--out",
+        straight.to_str().unwrap(),
+        "--quiet",
+        "--no-vtk",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let want = hash_of(&out);
+    let hist = std::fs::read_to_string(straight.join("history.csv")).unwrap();
+    let last = hist.lines().last().unwrap();
+    assert!(
+        hist.lines().next().unwrap().ends_with("broken_mass,fines_mass,fines_count,breaks"),
+        "{hist}"
+    );
+    assert!(!last.ends_with(",0,0,0,0"), "the stone broke: {last}");
+    let resumed = tmp.path().join("resumed");
+    std::fs::create_dir_all(&resumed).unwrap();
+    for f in ["history.csv", "masters.csv", "mechanisms.csv"] {
+        std::fs::copy(straight.join(f), resumed.join(f)).unwrap();
+    }
+    let fixture = root().join("tests/data/restart-v4/frozen_40");
+    let (code, out, err) = run_cmd(&[
+        "resume",
+        fixture.to_str().unwrap(),
+        "--deck",
+        deck.to_str().unwrap(),
+        "--out",
+        resumed.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(hash_of(&out), want);
+    for f in ["history.csv", "mechanisms.csv"] {
+        let a = std::fs::read_to_string(straight.join(f)).unwrap();
+        let b = std::fs::read_to_string(resumed.join(f)).unwrap();
+        assert_eq!(a, b, "{f}");
+    }
 }
 
 /// The frozen restart of format version 2 (before the model extensions) still reads: its world

@@ -20,6 +20,13 @@
 //! them). The parent's slot is marked deleted (as EBKR/MBLK −1 delete) and the fragments are
 //! appended (as CBLK appends); their contacts are detected afresh at the next cycle (the
 //! parent's pair slots, with their shear history, are dropped).
+//!
+//! **Fragments** arm before they can break: the common-plane law puts a spring on every contact
+//! point, and a cut through a loaded contact face adds the cut's crossing points to it, so
+//! right after a split each fragment carries about the whole parent's contact force on a
+//! smaller d (σ up by up to 2^(2/3)) — an artefact of the per-point law, not a load. A fragment
+//! may therefore break only after a cycle in which its σ was at most its own strength (the
+//! contacts re-formed and the load redistributed); until then it is "fresh".
 
 use super::body::{Block, Prototype};
 use super::error::EngineError;
@@ -246,12 +253,20 @@ impl World {
         let loads = self.stone_loads();
         let mut done = Vec::new();
         for (i, load) in loads.into_iter().enumerate() {
-            let Some(load) = load else { continue };
             let Some(strength) = self.stone_strength(i) else {
                 continue;
             };
             let d = self.bodies.blocks[i].size();
-            if load.force / (d * d) > strength
+            let sigma = load.map_or(0.0, |l| l.force / (d * d));
+            if self.brk.is_fresh(i) {
+                // A fragment arms at its first cycle with σ ≤ σ_s (module docs, "Fragments").
+                if sigma <= strength {
+                    self.brk.fresh[i] = false;
+                }
+                continue;
+            }
+            if sigma > strength
+                && let Some(load) = load
                 && let Ok(r) = self.split_stone(i, &load)
             {
                 done.push(r);
@@ -308,6 +323,10 @@ impl World {
                     self.brk.fragment.resize(j + 1, false);
                 }
                 self.brk.fragment[j] = true;
+                if self.brk.fresh.len() <= j {
+                    self.brk.fresh.resize(j + 1, false);
+                }
+                self.brk.fresh[j] = true;
                 rep.fragments.push(j);
             }
         }

@@ -232,6 +232,9 @@ pub struct BreakState {
     pub strength: Vec<Option<f64>>,
     /// Whether the block is a fragment of a broken stone (by block index; shorter where none).
     pub fragment: Vec<bool>,
+    /// Fragments not yet armed, by block index: a fragment may break only after a cycle in
+    /// which its σ was at most its strength (breakage.rs, "Fragments"; shorter where none).
+    pub fresh: Vec<bool>,
     /// Splits so far.
     pub breaks: u64,
     /// Mass of the deck's own stones (not fragments) that have broken (kg).
@@ -246,6 +249,10 @@ impl BreakState {
     /// Whether block `i` is a fragment.
     pub fn is_fragment(&self, i: usize) -> bool {
         self.fragment.get(i).copied().unwrap_or(false)
+    }
+    /// Whether block `i` is a fragment not yet armed.
+    pub fn is_fresh(&self, i: usize) -> bool {
+        self.fresh.get(i).copied().unwrap_or(false)
     }
 }
 
