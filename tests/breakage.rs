@@ -356,3 +356,52 @@ fn worlds_without_brkg_never_break() {
     assert_eq!(w.break_state(), &Default::default());
     assert_eq!(w.stone_strength(0), None);
 }
+
+
+fn bloks3d(args: &[&str]) -> (i32, String, String) {
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_bloks3d"))
+        .args(args)
+        .output()
+        .expect("bloks3d runs");
+    (
+        o.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&o.stdout).into_owned(),
+        String::from_utf8_lossy(&o.stderr).into_owned(),
+    )
+}
+
+/// `bloks3d check` reports each bad BRKG value with file:line:column (negative strength, d0 = 0,
+/// m ≤ 0, dmin < 0, unknown material), and `bloks3d fmt` writes a BRKG deck back to the same
+/// tree (parse(fmt(x)) = parse(x): formatting the output again changes nothing).
+#[test]
+fn brkg_values_are_checked_and_written_back() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let seed = root.join("fuzz/seeds/breakage.deck");
+    let (code, out, err) = bloks3d(&["check", seed.to_str().unwrap()]);
+    assert_eq!(code, 1, "{out}{err}");
+    let all = format!("{out}{err}");
+    for (line_col, what) in [
+        ("breakage.deck:21:3", "sigma0: must be positive, found -3"),
+        ("breakage.deck:22:12", "m: must be positive, found 0"),
+        ("breakage.deck:23:14", "dmin: must not be negative, found -0.01"),
+        ("breakage.deck:24:7", "d0: must be positive, found 0"),
+        ("breakage.deck:25:1", "material index 4 is out of range"),
+    ] {
+        assert!(
+            all.lines().any(|l| l.contains(line_col) && l.contains(what)),
+            "{line_col} {what}:\n{all}"
+        );
+    }
+    let deck = root.join("decks/mech-breakage.deck");
+    let (code, once, err) = bloks3d(&["fmt", deck.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert!(once.contains("BRKG\n") && once.contains("0 200000 0.05 5 0.035"), "{once}");
+    let tmp = tempfile::tempdir().expect("tmp");
+    let f = tmp.path().join("once.deck");
+    std::fs::write(&f, &once).expect("write");
+    let (code, twice, err) = bloks3d(&["fmt", f.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(once, twice);
+    let (code, _, err) = bloks3d(&["check", f.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+}

@@ -332,6 +332,7 @@ impl World {
         }
         self.contacts.rebuild = true;
         self.energy.reset();
+        self.brk.guard_rebase = 2;
         Ok(rep)
     }
 }

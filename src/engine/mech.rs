@@ -235,6 +235,9 @@ pub struct BreakState {
     /// Fragments not yet armed, by block index: a fragment may break only after a cycle in
     /// which its σ was at most its strength (breakage.rs, "Fragments"; shorter where none).
     pub fresh: Vec<bool>,
+    /// Cycles left in which the energy guard is re-referenced after a split (the fragments'
+    /// contacts form at the next cycle; breakage.rs).
+    pub guard_rebase: u8,
     /// Splits so far.
     pub breaks: u64,
     /// Mass of the deck's own stones (not fragments) that have broken (kg).

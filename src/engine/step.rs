@@ -178,6 +178,12 @@ impl World {
         // 12b. Breakage (BRKG, breakage.rs): stones loaded beyond their strength split; the
         // fragments' contacts are detected at the next cycle.
         if self.model.brk.any() {
+            if self.brk.guard_rebase > 0 {
+                // The fragments' contacts of the last split formed this cycle: the energy
+                // guard takes its reference anew (breakage.rs).
+                self.brk.guard_rebase -= 1;
+                self.energy.reset();
+            }
             self.break_stones();
         }
         let total = self.clock.total_cycles;
