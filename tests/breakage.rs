@@ -397,7 +397,7 @@ fn brkg_values_are_checked_and_written_back() {
     assert_eq!(code, 0, "{err}");
     assert!(once.contains("BRKG\n") && once.contains("0 200000 0.05 5 0.035"), "{once}");
     let tmp = tempfile::tempdir().expect("tmp");
-    let f = tmp.path().join("once.deck");
+    let f = tmp.path().join("mech-breakage.deck");
     std::fs::write(&f, &once).expect("write");
     let (code, twice, err) = bloks3d(&["fmt", f.to_str().unwrap()]);
     assert_eq!(code, 0, "{err}");
