@@ -107,6 +107,7 @@ fn snapshot(cycle: u64) -> Snapshot {
             velocity: Vec3::zeros(),
         }],
         mech: None,
+        breakage: None,
     }
 }
 
