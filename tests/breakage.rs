@@ -86,7 +86,8 @@ fn stone_between_platens_breaks_at_its_drawn_strength_and_not_before() {
     let d = w.blocks()[i].size();
     let sigma_s = w.stone_strength(i).expect("breakable");
     // The draw is the formula with the stone's own variate.
-    let want = BRK.sigma0 * (d / BRK.d0).powf(-3.0 / BRK.m) * (-strength_variate(7, i).ln()).powf(0.2);
+    let want =
+        BRK.sigma0 * (d / BRK.d0).powf(-3.0 / BRK.m) * (-strength_variate(7, i).ln()).powf(0.2);
     assert_eq!(sigma_s, want);
     w.begin_run();
     let mut before = 0.0f64;
@@ -102,8 +103,14 @@ fn stone_between_platens_breaks_at_its_drawn_strength_and_not_before() {
         before = before.max(sigma);
     }
     let s = at_break.expect("the stone breaks");
-    assert!(s > sigma_s && s <= 1.02 * sigma_s, "σ = {s}, σ_s = {sigma_s}");
-    assert!(before >= 0.98 * sigma_s, "loaded up to {before} of {sigma_s}");
+    assert!(
+        s > sigma_s && s <= 1.02 * sigma_s,
+        "σ = {s}, σ_s = {sigma_s}"
+    );
+    assert!(
+        before >= 0.98 * sigma_s,
+        "loaded up to {before} of {sigma_s}"
+    );
     let st = w.break_state();
     assert_eq!(st.breaks, 1);
     assert!((st.broken_mass - RHO).abs() < 1e-9 * RHO);
@@ -128,15 +135,8 @@ fn a_split_conserves_mass_momentum_and_angular_momentum() {
     let mut w = world(9.81, 0.0);
     let rot = UnitQuaternion::from_euler_angles(0.3, -0.7, 1.1);
     let i = cube_at(&mut w, Vec3::new(C, C, C), rot);
-    w.set_breakage(
-        0,
-        Breakage {
-            dmin: 0.0,
-            ..BRK
-        },
-        1,
-    )
-    .expect("brkg");
+    w.set_breakage(0, Breakage { dmin: 0.0, ..BRK }, 1)
+        .expect("brkg");
     let (v, om) = (Vec3::new(0.4, -1.3, 2.2), Vec3::new(3.0, 0.5, -1.7));
     w.set_block_motion(i, v, om);
     let p = w.blocks()[i].clone();
@@ -153,7 +153,11 @@ fn a_split_conserves_mass_momentum_and_angular_momentum() {
     let rep = w.split_stone(i, &load).expect("split");
     assert_eq!(rep.fragments.len(), 2);
     assert!(!w.blocks()[i].alive);
-    let fr: Vec<_> = rep.fragments.iter().map(|&j| w.blocks()[j].clone()).collect();
+    let fr: Vec<_> = rep
+        .fragments
+        .iter()
+        .map(|&j| w.blocks()[j].clone())
+        .collect();
     let m: f64 = fr.iter().map(|b| b.mass).sum();
     let vol: f64 = fr.iter().map(|b| b.volume).sum();
     let mom: Vec3 = fr.iter().map(|b| b.velocity * b.mass).sum();
@@ -168,23 +172,14 @@ fn a_split_conserves_mass_momentum_and_angular_momentum() {
     // The cut plane contains the force line: both fragments' centroids lie off it on opposite
     // sides, and each fragment is a valid convex polyhedron of the project (validity.rs).
     for b in &fr {
-        assert!(
-            bloks3d::geom::validity::shape_defect(&b.shape.corners, &b.shape.faces).is_none()
-        );
+        assert!(bloks3d::geom::validity::shape_defect(&b.shape.corners, &b.shape.faces).is_none());
         assert!(b.mass > 0.1 * m0);
     }
     // dmin above both fragments' sizes: both leave as fines, their mass booked.
     let mut w = world(9.81, 0.0);
     let i = cube_at(&mut w, Vec3::new(C, C, C), rot);
-    w.set_breakage(
-        0,
-        Breakage {
-            dmin: 2.0,
-            ..BRK
-        },
-        1,
-    )
-    .expect("brkg");
+    w.set_breakage(0, Breakage { dmin: 2.0, ..BRK }, 1)
+        .expect("brkg");
     let rep = w.split_stone(i, &load).expect("split");
     assert!(rep.fragments.is_empty() && rep.fines.len() == 2);
     let st = w.break_state();
@@ -241,10 +236,7 @@ fn survival_statistics_recover_the_weibull_modulus_and_strength() {
         }
     }
     platens(&mut w, 1e-3, 0.01);
-    let brk = Breakage {
-        dmin: 1.2,
-        ..BRK
-    };
+    let brk = Breakage { dmin: 1.2, ..BRK };
     w.set_breakage(0, brk, 2026).expect("brkg");
     let d = w.blocks()[0].size();
     let mut fail = Vec::new();
@@ -336,8 +328,14 @@ fn a_break_after_a_round_trip_is_bit_exact() {
     assert_eq!(copy.state_hash_hex(), w.state_hash_hex());
     w.run(1200, |_| true).expect("run");
     copy.run(1200, |_| true).expect("run");
-    eprintln!("round trip: {broken} splits before, {} after", w.break_state().breaks);
-    assert!(w.break_state().breaks > broken, "breaks after the round trip");
+    eprintln!(
+        "round trip: {broken} splits before, {} after",
+        w.break_state().breaks
+    );
+    assert!(
+        w.break_state().breaks > broken,
+        "breaks after the round trip"
+    );
     assert_eq!(copy.state_hash_hex(), w.state_hash_hex());
     assert_eq!(copy.break_state(), w.break_state());
 }
@@ -356,7 +354,6 @@ fn worlds_without_brkg_never_break() {
     assert_eq!(w.break_state(), &Default::default());
     assert_eq!(w.stone_strength(0), None);
 }
-
 
 fn bloks3d(args: &[&str]) -> (i32, String, String) {
     let o = std::process::Command::new(env!("CARGO_BIN_EXE_bloks3d"))
@@ -383,19 +380,26 @@ fn brkg_values_are_checked_and_written_back() {
     for (line_col, what) in [
         ("breakage.deck:21:3", "sigma0: must be positive, found -3"),
         ("breakage.deck:22:12", "m: must be positive, found 0"),
-        ("breakage.deck:23:14", "dmin: must not be negative, found -0.01"),
+        (
+            "breakage.deck:23:14",
+            "dmin: must not be negative, found -0.01",
+        ),
         ("breakage.deck:24:7", "d0: must be positive, found 0"),
         ("breakage.deck:25:1", "material index 4 is out of range"),
     ] {
         assert!(
-            all.lines().any(|l| l.contains(line_col) && l.contains(what)),
+            all.lines()
+                .any(|l| l.contains(line_col) && l.contains(what)),
             "{line_col} {what}:\n{all}"
         );
     }
     let deck = root.join("decks/mech-breakage.deck");
     let (code, once, err) = bloks3d(&["fmt", deck.to_str().unwrap()]);
     assert_eq!(code, 0, "{err}");
-    assert!(once.contains("BRKG\n") && once.contains("0 200000 0.05 5 0.035"), "{once}");
+    assert!(
+        once.contains("BRKG\n") && once.contains("0 200000 0.05 5 0.035"),
+        "{once}"
+    );
     let tmp = tempfile::tempdir().expect("tmp");
     let f = tmp.path().join("mech-breakage.deck");
     std::fs::write(&f, &once).expect("write");

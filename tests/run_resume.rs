@@ -355,7 +355,10 @@ fn format_version_3_restart_reads_without_breakage() {
     let w = payload.world.expect("a world");
     assert!(w.mechanisms().any());
     assert!(!w.breakage().any());
-    assert_eq!(w.break_state(), &bloks3d::engine::mech::BreakState::default());
+    assert_eq!(
+        w.break_state(),
+        &bloks3d::engine::mech::BreakState::default()
+    );
     assert_eq!(h.state_hash, w.state_hash_hex());
 }
 
@@ -380,7 +383,10 @@ fn break_inside_a_runn_resumes_bit_exactly_from_a_restart_before_it() {
     let hist = std::fs::read_to_string(straight.join("history.csv")).unwrap();
     let last = hist.lines().last().unwrap();
     assert!(
-        hist.lines().next().unwrap().ends_with("broken_mass,fines_mass,fines_count,breaks"),
+        hist.lines()
+            .next()
+            .unwrap()
+            .ends_with("broken_mass,fines_mass,fines_count,breaks"),
         "{hist}"
     );
     assert!(!last.ends_with(",0,0,0,0"), "the stone broke: {last}");

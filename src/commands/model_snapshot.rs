@@ -6,8 +6,7 @@ use crate::engine::body::Other;
 use crate::geom::Vec3;
 use crate::io::snapshot::{
     BlockView, BodyKind, BreakMeasures, ContactPointView, ContactView, MasterView, MechMeasures,
-    PlaneView,
-    Snapshot,
+    PlaneView, Snapshot,
 };
 
 /// Fills `s` from the world: blocks, contacts, masters, planes.

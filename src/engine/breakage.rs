@@ -62,11 +62,7 @@ fn loading_point(plane: &CommonPlane, points: &[crate::contact::ContactPoint]) -
             wsum += -p.overlap;
         }
     }
-    if wsum > 0.0 {
-        sum / wsum
-    } else {
-        plane.point
-    }
+    if wsum > 0.0 { sum / wsum } else { plane.point }
 }
 
 /// Why a split was not made.
@@ -151,7 +147,7 @@ pub fn split_block(
     let mut out = Vec::with_capacity(2);
     for (poly, side) in pieces.iter().zip(["positive", "negative"]) {
         let mp = mass_properties(poly);
-        if !(mp.volume > 1e-9 * b.volume) {
+        if mp.volume.is_nan() || mp.volume <= 1e-9 * b.volume {
             return Err(SplitError::Degenerate(format!(
                 "the {side} piece has volume {} of the stone's {}",
                 mp.volume, b.volume
@@ -174,8 +170,12 @@ pub fn split_block(
         f.const_moment = b.const_moment * share;
         out.push(f);
     }
-    let second = out.pop().ok_or_else(|| SplitError::Degenerate("no piece".into()))?;
-    let first = out.pop().ok_or_else(|| SplitError::Degenerate("no piece".into()))?;
+    let second = out
+        .pop()
+        .ok_or_else(|| SplitError::Degenerate("no piece".into()))?;
+    let first = out
+        .pop()
+        .ok_or_else(|| SplitError::Degenerate("no piece".into()))?;
     Ok([first, second])
 }
 
@@ -201,7 +201,7 @@ impl World {
                 continue;
             }
             let f = s.force.normal_sum;
-            if !(f > 0.0) {
+            if f.is_nan() || f <= 0.0 {
                 continue;
             }
             let mut ends = [Some(s.a as usize), None];
@@ -348,10 +348,13 @@ mod tests {
         let k = Vec3::new(1.0, 0.3, 0.0).normalize();
         let [a, b] = clip_convex(&cube.corners, &cube, Vec3::zeros(), k, 1e-12).expect("clip");
         let (va, vb) = (mass_properties(&a).volume, mass_properties(&b).volume);
-        assert!((va - 0.5).abs() < 1e-14 && (vb - 0.5).abs() < 1e-14, "{va} {vb}");
+        assert!(
+            (va - 0.5).abs() < 1e-14 && (vb - 0.5).abs() < 1e-14,
+            "{va} {vb}"
+        );
         // Off-centre: the volumes still sum to 1.
-        let [a, b] = clip_convex(&cube.corners, &cube, Vec3::new(0.2, 0.0, 0.1), k, 1e-12)
-            .expect("clip");
+        let [a, b] =
+            clip_convex(&cube.corners, &cube, Vec3::new(0.2, 0.0, 0.1), k, 1e-12).expect("clip");
         let v = mass_properties(&a).volume + mass_properties(&b).volume;
         assert!((v - 1.0).abs() < 1e-14, "{v}");
     }
@@ -359,7 +362,13 @@ mod tests {
     #[test]
     fn a_plane_missing_the_stone_is_degenerate() {
         let cube = Polyhedron::cuboid(1.0, 1.0, 1.0).expect("cube");
-        let r = clip_convex(&cube.corners, &cube, Vec3::new(2.0, 0.0, 0.0), Vec3::x(), 1e-12);
+        let r = clip_convex(
+            &cube.corners,
+            &cube,
+            Vec3::new(2.0, 0.0, 0.0),
+            Vec3::x(),
+            1e-12,
+        );
         assert!(r.is_err());
     }
 

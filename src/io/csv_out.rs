@@ -361,7 +361,11 @@ impl Histories {
         let hpath = out.join("history.csv");
         let history_brk = fs::read_to_string(&hpath)
             .ok()
-            .and_then(|t| t.lines().next().map(|h| h.split(',').any(|c| c == BREAK_COLUMNS[0])))
+            .and_then(|t| {
+                t.lines()
+                    .next()
+                    .map(|h| h.split(',').any(|c| c == BREAK_COLUMNS[0]))
+            })
             .unwrap_or(false);
         let mut hheader: Vec<&str> = HISTORY_HEADER.to_vec();
         if history_brk {
