@@ -121,6 +121,23 @@ fn stone_between_platens_breaks_at_its_drawn_strength_and_not_before() {
         assert!((w.blocks()[f].volume - 0.5).abs() < 1e-12);
         assert!(st.is_fragment(f));
     }
+    // The per-point law's artefact (docs/mechanisms.md, "Fragments arm before they break"): at
+    // the next cycle each half carries about the parent's whole F (the cut adds points to both
+    // contact faces); a half stays fresh (does not break on it) unless σ = F/d_f² was within its
+    // own strength, which arms it.
+    w.step().expect("step");
+    for &f in &frags {
+        let ratio = load_on(&w, f) / (s * d * d);
+        assert!(
+            (0.9..1.1).contains(&ratio),
+            "fragment {f}: F/F_parent = {ratio}"
+        );
+        let df = w.blocks()[f].size();
+        let sf = w.stone_strength(f).expect("fragment strength");
+        assert_eq!(w.break_state().is_fresh(f), load_on(&w, f) / (df * df) > sf);
+        assert!(w.blocks()[f].alive);
+    }
+    assert_eq!(w.break_state().breaks, 1);
     // The run goes on with the fragments in contact.
     w.run(50, |_| true).expect("run");
     assert!(w.contact_count() >= 2);

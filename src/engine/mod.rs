@@ -29,7 +29,8 @@
 //! Parts and their files: the model (params.rs), bodies (bodies.rs, body.rs, master.rs,
 //! plane.rs), contacts (contacts.rs, detect.rs, law.rs), the cycle (step.rs, integrate.rs,
 //! master_bc.rs, bc.rs; par.rs, the one parallel loop, serial on one thread), guards (guard.rs,
-//! error.rs).
+//! error.rs), the model extensions (mech.rs; breakage.rs for BRKG: `set_breakage`,
+//! `stone_strength`, `split_stone`, `break_state`).
 
 pub mod bc;
 pub mod bodies;
