@@ -52,6 +52,27 @@ pub struct Ranked {
     /// The held-out predictions, by condition (None: not held out).
     #[serde(skip)]
     pub heldout: Vec<Option<f64>>,
+    /// Why the candidate has no result (empty when it has one).
+    pub note: String,
+}
+
+impl Ranked {
+    /// A candidate without a result: not in the engine (`available` false), or failed.
+    fn unavailable(c: Candidate, available: bool) -> Ranked {
+        Ranked {
+            candidate: c.name().into(),
+            available,
+            parameters: Vec::new(),
+            heldout_rmse: f64::NAN,
+            score: f64::INFINITY,
+            improvement: None,
+            sse: f64::NAN,
+            surrogate_error: f64::NAN,
+            fitted: Vec::new(),
+            heldout: Vec::new(),
+            note: String::new(),
+        }
+    }
 }
 
 /// One condition in the verdict.
@@ -451,6 +472,7 @@ impl Fitter<'_> {
             surrogate_error,
             fitted,
             heldout,
+            note: String::new(),
         })
     }
 }
@@ -529,16 +551,8 @@ pub fn analyse(study: &Study, facts: &DeckFacts, model: &mut dyn Model) -> anyho
     for &c in &study.candidates {
         if !c.available() {
             ranking.push(Ranked {
-                candidate: c.name().into(),
-                available: false,
-                parameters: Vec::new(),
-                heldout_rmse: f64::NAN,
-                score: f64::INFINITY,
-                improvement: None,
-                sse: f64::NAN,
-                surrogate_error: f64::NAN,
-                fitted: Vec::new(),
-                heldout: Vec::new(),
+                note: "not in this build's engine".into(),
+                ..Ranked::unavailable(c, false)
             });
             continue;
         }
@@ -554,7 +568,15 @@ pub fn analyse(study: &Study, facts: &DeckFacts, model: &mut dyn Model) -> anyho
             g,
             grid_1d: study.grid,
         };
-        ranking.push(f.candidate(c, params, &folds, known)?);
+        // A candidate whose runs fail (a mechanism the deck's time step cannot carry, say) is
+        // reported with the reason and left out of the ranking; the others go on.
+        match f.candidate(c, params, &folds, known) {
+            Ok(r) => ranking.push(r),
+            Err(e) => ranking.push(Ranked {
+                note: format!("failed: {e:#}"),
+                ..Ranked::unavailable(c, true)
+            }),
+        }
     }
     ranking.sort_by(|a, b| {
         b.available
@@ -566,6 +588,7 @@ pub fn analyse(study: &Study, facts: &DeckFacts, model: &mut dyn Model) -> anyho
     let best = ranking.first().filter(|r| {
         discrepancy
             && r.available
+            && r.note.is_empty()
             && r.heldout_rmse < baseline_heldout_rmse
             && r.improvement.as_ref().is_some_and(|t| t.p_value < ALPHA)
     });

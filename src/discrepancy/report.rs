@@ -160,7 +160,11 @@ fn charts(study: &Study, v: &Verdict) -> Vec<(String, Chart)> {
             },
         ));
     }
-    let avail: Vec<_> = v.ranking.iter().filter(|r| r.available).collect();
+    let avail: Vec<_> = v
+        .ranking
+        .iter()
+        .filter(|r| r.available && r.note.is_empty())
+        .collect();
     let mut bars = vec![Series {
         name: "baseline".into(),
         points: vec![(0.0, v.baseline_heldout_rmse)],
@@ -309,12 +313,8 @@ fn markdown(study: &Study, v: &Verdict, plots: &[String], extended: Option<Candi
         "| candidate | parameters (95% interval) | held-out RMSE | score | improvement p | surrogate error |\n|---|---|---|---|---|---|"
     );
     for r in &v.ranking {
-        if !r.available {
-            let _ = writeln!(
-                s,
-                "| {} | not in this build's engine | – | – | – | – |",
-                r.candidate
-            );
+        if !r.note.is_empty() {
+            let _ = writeln!(s, "| {} | {} | – | – | – | – |", r.candidate, r.note);
             continue;
         }
         let ps: Vec<String> = r
