@@ -4,9 +4,6 @@
 //! the recent rate predicts better than the mean since the start). Numbers are written with a
 //! few significant digits; the files keep full precision.
 
-use super::registry::Listing;
-use super::rest::Rest;
-use super::runn::Runn;
 use std::time::{Duration, Instant};
 
 /// One command of the deck that runs cycles (RUNN, or REST with its most cycles).
@@ -48,28 +45,21 @@ pub struct Where {
 }
 
 impl DeckProgress {
-    /// The RUNNs of a parsed deck.
-    pub fn from_listing(listing: &Listing) -> DeckProgress {
-        let mut runns = Vec::new();
-        for (si, st) in listing.stages.iter().enumerate() {
-            for (ci, node) in st.commands.iter().enumerate() {
-                let cycles = match (node.get::<Runn>(), node.get::<Rest>()) {
-                    (Some(r), _) => Some(r.ncycle.value),
-                    (_, Some(r)) => Some(r.ncycle.value),
-                    _ => None,
-                };
-                if let Some(c) = cycles {
-                    runns.push(RunnAt {
-                        stage: si,
-                        command: ci,
-                        cycles: c.max(0) as u64,
-                        name: node.name(),
-                    });
-                }
-            }
-        }
+    /// The progress of a deck with `stages` stages whose cycle-running commands (RUNN, REST)
+    /// are `runs`: (stage, command index, name, cycles), in deck order. The interpreter builds
+    /// it from the parsed deck.
+    pub fn new(stages: usize, runs: &[(usize, usize, &'static str, i64)]) -> DeckProgress {
+        let runns: Vec<RunnAt> = runs
+            .iter()
+            .map(|&(stage, command, name, cycles)| RunnAt {
+                stage,
+                command,
+                cycles: cycles.max(0) as u64,
+                name,
+            })
+            .collect();
         DeckProgress {
-            stages: listing.stages.len(),
+            stages,
             total: runns.iter().map(|r| r.cycles).sum(),
             runns,
             ..DeckProgress::default()
@@ -247,12 +237,7 @@ mod tests {
 
     #[test]
     fn the_deck_share_and_eta_count_every_runn() {
-        let src = crate::deck::SourceFile::new(
-            "d",
-            "4\nINIT\n1\n1e8 0.25 26000\n2e7 1e7 0.6\n0 0 -9.81\n0.03 0.045 0.03 0.0375\n0\n0.2 0 0.15 1\n20 20 20 0.05\nRUNN\n1000 10 10 10\nZVEL\nRUNN\n3000 10 10 10\n",
-        );
-        let (l, _) = super::super::registry::parse(&src, &Default::default());
-        let mut p = DeckProgress::from_listing(&l);
+        let mut p = DeckProgress::new(1, &[(0, 1, "RUNN", 1000), (0, 3, "RUNN", 3000)]);
         assert_eq!(p.total, 4000);
         p.begin_runn(0, 3, 0);
         let w = p.at(0, 1500);

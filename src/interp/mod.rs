@@ -191,6 +191,26 @@ fn deck_dir(p: &Path) -> PathBuf {
         .map_or_else(|| PathBuf::from("."), Path::to_path_buf)
 }
 
+/// The cycle-running commands of a deck (RUNN, and REST with its most cycles) for the
+/// progress lines.
+fn deck_progress(listing: &Listing) -> crate::commands::progress::DeckProgress {
+    use crate::commands::{rest::Rest, runn::Runn};
+    let mut runs = Vec::new();
+    for (si, st) in listing.stages.iter().enumerate() {
+        for (ci, node) in st.commands.iter().enumerate() {
+            let cycles = match (node.get::<Runn>(), node.get::<Rest>()) {
+                (Some(r), _) => Some(r.ncycle.value),
+                (_, Some(r)) => Some(r.ncycle.value),
+                _ => None,
+            };
+            if let Some(c) = cycles {
+                runs.push((si, ci, node.name(), c));
+            }
+        }
+    }
+    crate::commands::progress::DeckProgress::new(listing.stages.len(), &runs)
+}
+
 /// The deck loop from `from` (the start, or a restart's position).
 fn drive(
     listing: &Listing,
@@ -199,7 +219,7 @@ fn drive(
     resuming: bool,
 ) -> Result<Finished, InterpError> {
     let path = s.state.settings.deck_path.clone();
-    s.deck_progress = crate::commands::progress::DeckProgress::from_listing(listing);
+    s.deck_progress = deck_progress(listing);
     for (si, stage) in listing.stages.iter().enumerate().skip(from.stage) {
         let continuing = resuming && si == from.stage;
         if !continuing {
