@@ -223,6 +223,36 @@ impl Fitter<'_> {
         self.model.predict(&reqs)
     }
 
+    /// Real runs at every condition for each of `points` (unit coordinates), in one batch,
+    /// appended to `runs`.
+    fn run_points(
+        &mut self,
+        c: Candidate,
+        params: &[Param],
+        points: Vec<Vec<f64>>,
+        runs: &mut Runs,
+    ) -> anyhow::Result<()> {
+        let g = self.g;
+        let reqs: Vec<Request> = points
+            .iter()
+            .flat_map(|u| {
+                let v = Self::values(params, u);
+                (0..g).map(move |i| Request {
+                    condition: i,
+                    candidate: Some((c, v.clone())),
+                })
+            })
+            .collect();
+        if reqs.is_empty() {
+            return Ok(());
+        }
+        let preds = self.model.predict(&reqs)?;
+        for (k, u) in points.into_iter().enumerate() {
+            runs.push((u, preds[k * g..(k + 1) * g].to_vec()));
+        }
+        Ok(())
+    }
+
     fn surrogates(runs: &Runs, g: usize) -> Option<Vec<Surrogate>> {
         (0..g)
             .map(|i| {
@@ -283,20 +313,7 @@ impl Fitter<'_> {
             v
         };
         // The whole grid in one batch, so the pool keeps every core busy.
-        let v_grid: Vec<Vec<f64>> = grid.iter().map(|u| Self::values(&params, u)).collect();
-        let reqs: Vec<Request> = v_grid
-            .iter()
-            .flat_map(|v| {
-                (0..g).map(move |i| Request {
-                    condition: i,
-                    candidate: Some((c, v.clone())),
-                })
-            })
-            .collect();
-        let preds = self.model.predict(&reqs)?;
-        for (k, u) in grid.iter().enumerate() {
-            runs.push((u.clone(), preds[k * g..(k + 1) * g].to_vec()));
-        }
+        self.run_points(c, &params, grid, &mut runs)?;
         // Refinement: a real run at the surrogate's optimum joins the surrogate, until the
         // optimum stops moving. With two parameters the thin-plate spline between grid points
         // a decade apart is coarse, so each round also runs the optimum's four neighbours at a
@@ -329,25 +346,7 @@ impl Fitter<'_> {
             }
             new_points.retain(|v| !runs.iter().any(|(x, _)| x == v));
             new_points.dedup();
-            if !new_points.is_empty() {
-                let vals: Vec<Vec<f64>> = new_points
-                    .iter()
-                    .map(|v| Self::values(&params, v))
-                    .collect();
-                let reqs: Vec<Request> = vals
-                    .iter()
-                    .flat_map(|v| {
-                        (0..g).map(move |i| Request {
-                            condition: i,
-                            candidate: Some((c, v.clone())),
-                        })
-                    })
-                    .collect();
-                let preds = self.model.predict(&reqs)?;
-                for (k, v) in new_points.into_iter().enumerate() {
-                    runs.push((v, preds[k * g..(k + 1) * g].to_vec()));
-                }
-            }
+            self.run_points(c, &params, new_points, &mut runs)?;
             let p = runs
                 .iter()
                 .find(|(x, _)| x == &u)
