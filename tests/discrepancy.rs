@@ -14,7 +14,7 @@ use rand_distr_free::normal;
 use std::path::{Path, PathBuf};
 
 mod common;
-use common::{BIN, root};
+use common::{root, run_cmd as run};
 
 /// Box–Muller normal draws from the seeded ChaCha RNG (rand has no normal distribution).
 mod rand_distr_free {
@@ -29,15 +29,6 @@ mod rand_distr_free {
 
 fn template() -> PathBuf {
     root().join("tests/data/discrepancy/mini-cell.deck.in")
-}
-
-fn run(args: &[&str]) -> (i32, String, String) {
-    let o = std::process::Command::new(BIN).args(args).output().unwrap();
-    (
-        o.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&o.stdout).into_owned(),
-        String::from_utf8_lossy(&o.stderr).into_owned(),
-    )
 }
 
 /// The response at each load of the hidden deck `deck_text` (a template over `${load}`), by a

@@ -75,16 +75,6 @@ pub struct DemModel {
     pub verbose: bool,
 }
 
-/// FNV-1a 64 of a byte string: the run folder key (stable across builds and machines).
-fn fnv(bytes: &[u8]) -> u64 {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for &b in bytes {
-        h ^= b as u64;
-        h = h.wrapping_mul(0x0000_0100_0000_01b3);
-    }
-    h
-}
-
 impl DemModel {
     /// A model writing its runs under `out/runs`, `jobs` at a time.
     pub fn new(
@@ -170,7 +160,9 @@ impl Model for DemModel {
                 let seed = self.study.seed + k as u64;
                 let key = format!(
                     "{:016x}",
-                    fnv(format!("{deck}\n--seed {seed}\n--library {library:?}\n").as_bytes())
+                    crate::engine::hash::fnv1a(
+                        format!("{deck}\n--seed {seed}\n--library {library:?}\n").as_bytes()
+                    )
                 );
                 let id = format!("runs/{key}");
                 if !self.cache.contains_key(&id) && !members.iter().any(|m| m.id == id) {

@@ -5,8 +5,9 @@
 
 use super::world::World;
 
-/// FNV-1a, 64 bit.
-fn fnv1a(bytes: &[u8]) -> u64 {
+/// FNV-1a, 64 bit: stable across builds and machines (also the key of the discrepancy
+/// study's run folders).
+pub fn fnv1a(bytes: &[u8]) -> u64 {
     let mut h: u64 = 0xcbf2_9ce4_8422_2325;
     for &b in bytes {
         h ^= b as u64;
