@@ -31,16 +31,25 @@ fn template() -> PathBuf {
     root().join("tests/data/discrepancy/mini-cell.deck.in")
 }
 
-/// The response at each load of the hidden deck `deck_text` (a template over `${load}`), by a
-/// campaign in `dir`.
-fn hidden_values(dir: &Path, deck_text: &str, loads: &[f64], response: &str) -> Vec<f64> {
+/// The response at each value of the condition `var` of the hidden deck `deck_text` (a
+/// template over `${var}`), by a campaign in `dir` whose first seed is `seed` (`None`: the
+/// campaign's default, which is also the study's).
+fn hidden_values(
+    dir: &Path,
+    deck_text: &str,
+    var: &str,
+    values: &[f64],
+    response: &str,
+    seed: Option<u64>,
+) -> Vec<f64> {
     std::fs::create_dir_all(dir).unwrap();
     std::fs::write(dir.join("hidden.deck.in"), deck_text).unwrap();
-    let list: Vec<String> = loads.iter().map(|l| format!("{l:?}")).collect();
+    let list: Vec<String> = values.iter().map(|l| format!("{l:?}")).collect();
+    let seed = seed.map_or(String::new(), |s| format!("seed = {s}\n"));
     std::fs::write(
         dir.join("hidden.toml"),
         format!(
-            "deck = \"hidden.deck.in\"\n[grid]\nload = [{}]\n[responses]\nvalue = \"{}\"\n",
+            "deck = \"hidden.deck.in\"\n{seed}[grid]\n{var} = [{}]\n[responses]\nvalue = \"{}\"\n",
             list.join(", "),
             response.replace('"', "\\\"")
         ),
@@ -56,42 +65,54 @@ fn hidden_values(dir: &Path, deck_text: &str, loads: &[f64], response: &str) -> 
     let mut lines = csv.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
     let (li, vi) = (
-        header.iter().position(|h| *h == "load").unwrap(),
+        header.iter().position(|h| *h == var).unwrap(),
         header.iter().position(|h| *h == "value").unwrap(),
     );
-    let mut out = vec![f64::NAN; loads.len()];
+    let mut out = vec![f64::NAN; values.len()];
     for l in lines {
         let f: Vec<&str> = l.split(',').collect();
-        let load: f64 = f[li].parse().unwrap();
-        let k = loads.iter().position(|x| *x == load).unwrap();
+        let x: f64 = f[li].parse().unwrap();
+        let k = values.iter().position(|v| *v == x).unwrap();
         out[k] = f[vi].parse().unwrap();
     }
     out
 }
 
+/// What a study is made of: the baseline template, its condition variable and the study file's
+/// further keys.
+struct Setup<'a> {
+    template: PathBuf,
+    var: &'a str,
+    extra: &'a str,
+}
+
 /// Writes `measured.csv` (values plus N(0, sd²) noise, seeded) and a study over the baseline
 /// template; runs the analysis into `out`; returns verdict.json.
+#[allow(clippy::too_many_arguments)]
 fn analyse(
     dir: &Path,
     out: &Path,
-    loads: &[f64],
+    setup: &Setup,
+    conditions: &[f64],
     values: &[f64],
     sd: f64,
     response: &str,
     seed: u64,
 ) -> serde_json::Value {
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
-    let mut csv = String::from("load,value,sd\n");
-    for (l, v) in loads.iter().zip(values) {
+    let mut csv = format!("{},value,sd\n", setup.var);
+    for (l, v) in conditions.iter().zip(values) {
         csv += &format!("{l},{},{sd}\n", v + sd * normal(&mut rng));
     }
     std::fs::write(dir.join("measured.csv"), csv).unwrap();
-    std::fs::copy(template(), dir.join("mini-cell.deck.in")).unwrap();
+    let name = setup.template.file_name().unwrap().to_str().unwrap();
+    std::fs::copy(&setup.template, dir.join(name)).unwrap();
     std::fs::write(
         dir.join("study.toml"),
         format!(
-            "deck = \"mini-cell.deck.in\"\nresponse = \"{}\"\nmeasured = \"measured.csv\"\n",
-            response.replace('"', "\\\"")
+            "deck = \"{name}\"\nresponse = \"{}\"\nmeasured = \"measured.csv\"\n{}",
+            response.replace('"', "\\\""),
+            setup.extra
         ),
     )
     .unwrap();
@@ -200,12 +221,20 @@ fn hidden_effects_are_named_and_recovered_and_the_null_case_is_clean() {
         let values = hidden_values(
             &tmp.path().join(format!("h{k}")),
             &c.deck,
+            "load",
             &LOADS,
             c.response,
+            None,
         );
+        let setup = Setup {
+            template: template(),
+            var: "load",
+            extra: "",
+        };
         let v = analyse(
             tmp.path(),
             &out,
+            &setup,
             &LOADS,
             &values,
             c.sd,
@@ -292,4 +321,58 @@ fn bad_study_files_get_clear_errors() {
         e.contains("m.csv:1") && e.contains("expected a column `value`"),
         "{e}"
     );
+}
+
+/// Hidden breakage (BRKG, Weibull strengths) in a single-particle crushing series: 64 stones,
+/// each squeezed alone by its platen to a peak displacement, the measured value the mass of the
+/// stones that broke (`tests/data/discrepancy/mini-crush.deck.in`, written by
+/// `gen-mini-crush.py`). The expected broken fraction is the Weibull failure probability
+/// 1 − exp(−(F/(d²σ₀(d)))^m) at the peak force F (McDowell & Bolton 1998, Eq. 1), so the
+/// measured curve fixes σ₀. The hidden stones are drawn from another seed than the analysis's
+/// runs (they are other stones, as in a laboratory), so the data carry the sampling scatter of
+/// 64 stones besides the stated noise.
+#[test]
+fn hidden_breakage_is_named_and_its_strength_recovered() {
+    let tmp = tempfile::tempdir().unwrap();
+    let template = root().join("tests/data/discrepancy/mini-crush.deck.in");
+    let base = std::fs::read_to_string(&template).unwrap();
+    assert!(base.contains("\n5\nINIT\n") && base.contains("\nABND\n"));
+    // σ₀ = 2 MPa at d0 = 5 cm, m = 5; fragments under 4.5 cm leave as fines.
+    let hidden = base.replacen("\n5\nINIT\n", "\n6\nINIT\n", 1).replacen(
+        "\nABND\n",
+        "\nBRKG\n1\n0 2e6 0.05 5 0.045\nABND\n",
+        1,
+    );
+    const SQUEEZE: [f64; 5] = [0.45e-4, 0.55e-4, 0.65e-4, 0.75e-4, 0.85e-4];
+    let response = "broken_mass";
+    let values = hidden_values(
+        &tmp.path().join("hidden"),
+        &hidden,
+        "squeeze",
+        &SQUEEZE,
+        response,
+        Some(777),
+    );
+    eprintln!("hidden broken masses: {values:?}");
+    let setup = Setup {
+        template,
+        var: "squeeze",
+        extra: "replicates = 2\n",
+    };
+    let out = tmp.path().join("out");
+    let v = analyse(
+        tmp.path(),
+        &out,
+        &setup,
+        &SQUEEZE,
+        &values,
+        0.4,
+        response,
+        5,
+    );
+    eprintln!("breakage: {v:#}");
+    assert_eq!(v["cause"], "breakage", "{v:#}");
+    let p = v["parameter"]["value"].as_f64().unwrap();
+    assert!((p / 2e6 - 1.0).abs() < 0.10, "sigma0 {p}, hidden 2e6");
+    assert!(v["gain"].as_f64().unwrap() >= 0.5, "{v:#}");
 }

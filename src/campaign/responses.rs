@@ -55,7 +55,7 @@ pub const KINDS: &[(&str, &str, &str)] = &[
     (
         "broken_mass",
         "",
-        "history.csv broken_mass of the last row, kg (needs a run with breakage)",
+        "history.csv broken_mass of the last row, kg (0 for a run without BRKG: nothing can break)",
     ),
 ];
 
@@ -352,12 +352,15 @@ impl Response {
             Response::KineticEnergyFinal => last_of(run, "kinetic_energy"),
             Response::Blocks => last_of(run, "blocks"),
             Response::BrokenMass => {
+                // history.csv has the breakage columns only when BRKG is on (docs/outputs.md);
+                // without BRKG no stone can break, so the broken mass is 0 — what a model
+                // without breakage predicts, and what `bloks3d discrepancy` compares.
                 let t = Table::read(&run.join("history.csv"))?;
                 if t.col("broken_mass").is_err() {
-                    return err(format!(
-                        "broken_mass: this run has no breakage ({} has no broken_mass column)",
-                        t.path.display()
-                    ));
+                    if t.rows.is_empty() {
+                        return err(format!("{}: no rows", t.path.display()));
+                    }
+                    return Ok(0.0);
                 }
                 last_of(run, "broken_mass")
             }

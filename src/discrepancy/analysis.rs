@@ -54,6 +54,9 @@ pub struct Ranked {
     pub heldout: Vec<Option<f64>>,
     /// Why the candidate has no result (empty when it has one).
     pub note: String,
+    /// Where runs failed on the search grid and how the bounds were narrowed to the box of
+    /// grid points whose runs all succeeded (empty when none failed).
+    pub bounds_note: String,
 }
 
 impl Ranked {
@@ -71,6 +74,7 @@ impl Ranked {
             fitted: Vec::new(),
             heldout: Vec::new(),
             note: String::new(),
+            bounds_note: String::new(),
         }
     }
 }
@@ -284,36 +288,131 @@ impl Fitter<'_> {
             .collect()
     }
 
+    /// Real runs at every condition for each grid point of `sizes` (points per axis, unit
+    /// coordinates i/(n−1)), in one batch. Where a point's runs fail (a run that stops, e.g.
+    /// unstable at that parameter value), the search is narrowed to the largest box of grid
+    /// points whose runs all succeeded, at least 3 per axis: `params` get the box's bounds and
+    /// the runs its coordinates. Returns the runs and a note of what failed (empty if none).
+    fn grid_runs(
+        &mut self,
+        c: Candidate,
+        params: &mut [Param],
+        sizes: &[usize],
+    ) -> anyhow::Result<(Runs, String)> {
+        let g = self.g;
+        let points: Vec<Vec<usize>> = if sizes.len() == 1 {
+            (0..sizes[0]).map(|i| vec![i]).collect()
+        } else {
+            (0..sizes[0])
+                .flat_map(|i| (0..sizes[1]).map(move |j| vec![i, j]))
+                .collect()
+        };
+        let unit = |idx: &[usize], lo: &[usize], hi: &[usize]| -> Vec<f64> {
+            (0..idx.len())
+                .map(|k| (idx[k] - lo[k]) as f64 / (hi[k] - lo[k]) as f64)
+                .collect()
+        };
+        let full_lo = vec![0; sizes.len()];
+        let full_hi: Vec<usize> = sizes.iter().map(|n| n - 1).collect();
+        let reqs: Vec<Request> = points
+            .iter()
+            .flat_map(|idx| {
+                let v = Self::values(params, &unit(idx, &full_lo, &full_hi));
+                (0..g).map(move |i| Request {
+                    condition: i,
+                    candidate: Some((c, v.clone())),
+                })
+            })
+            .collect();
+        let preds = self.model.predict_each(&reqs)?;
+        let mut good: Vec<Option<Vec<Prediction>>> = Vec::new();
+        let mut failures: Vec<(Vec<f64>, String)> = Vec::new();
+        for (k, idx) in points.iter().enumerate() {
+            let row = &preds[k * g..(k + 1) * g];
+            match row.iter().find_map(|p| p.as_ref().err()) {
+                None => good.push(Some(row.iter().flatten().cloned().collect())),
+                Some(e) => {
+                    good.push(None);
+                    let at = Self::values(params, &unit(idx, &full_lo, &full_hi));
+                    failures.push((at, e.clone()));
+                }
+            }
+        }
+        if failures.is_empty() {
+            let runs = points
+                .iter()
+                .zip(good)
+                .map(|(idx, p)| (unit(idx, &full_lo, &full_hi), p.unwrap_or_default()))
+                .collect();
+            return Ok((runs, String::new()));
+        }
+        let names: Vec<&str> = params.iter().map(|p| p.name).collect();
+        let first = format!(
+            "{} = {:?}: {}",
+            names.join(", "),
+            failures[0].0,
+            failures[0].1.lines().next().unwrap_or("")
+        );
+        let ok_at = |idx: &[usize]| {
+            points
+                .iter()
+                .position(|x| x == idx)
+                .is_some_and(|k| good[k].is_some())
+        };
+        let Some((lo, hi)) = fit::largest_box(sizes, 3, &ok_at) else {
+            anyhow::bail!(
+                "runs failed at {} of {} grid points, leaving no box of 3 good points per axis; first at {first}",
+                failures.len(),
+                points.len()
+            );
+        };
+        let old: Vec<Param> = params.to_vec();
+        for (k, p) in params.iter_mut().enumerate() {
+            p.axis = fit::Axis {
+                lo: old[k].axis.at(lo[k] as f64 / full_hi[k] as f64),
+                hi: old[k].axis.at(hi[k] as f64 / full_hi[k] as f64),
+                log: old[k].axis.log,
+            };
+        }
+        let runs = points
+            .iter()
+            .zip(good)
+            .filter(|(idx, _)| (0..idx.len()).all(|k| lo[k] <= idx[k] && idx[k] <= hi[k]))
+            .map(|(idx, p)| (unit(idx, &lo, &hi), p.unwrap_or_default()))
+            .collect();
+        let bounds: Vec<String> = params
+            .iter()
+            .map(|p| format!("{} {:.4e} to {:.4e}", p.name, p.axis.lo, p.axis.hi))
+            .collect();
+        Ok((
+            runs,
+            format!(
+                "runs failed at {} of {} grid points (first at {first}); the search was narrowed to {}",
+                failures.len(),
+                points.len(),
+                bounds.join(", ")
+            ),
+        ))
+    }
+
     /// Fits candidate `c` on every condition, then cross-validates it on `folds`.
     fn candidate(
         &mut self,
         c: Candidate,
-        params: Vec<Param>,
+        mut params: Vec<Param>,
         folds: &[Vec<usize>],
         known: bool,
     ) -> anyhow::Result<Ranked> {
         let g = self.g;
         let all: Vec<usize> = (0..g).collect();
         let dim = params.len();
-        let mut runs: Runs = Vec::new();
-        let grid: Vec<Vec<f64>> = if dim == 1 {
-            (0..self.grid_1d)
-                .map(|i| vec![i as f64 / (self.grid_1d - 1) as f64])
-                .collect()
-        } else {
-            let mut v = Vec::new();
-            for i in 0..GRID_2D[0] {
-                for j in 0..GRID_2D[1] {
-                    v.push(vec![
-                        i as f64 / (GRID_2D[0] - 1) as f64,
-                        j as f64 / (GRID_2D[1] - 1) as f64,
-                    ]);
-                }
-            }
-            v
-        };
         // The whole grid in one batch, so the pool keeps every core busy.
-        self.run_points(c, &params, grid, &mut runs)?;
+        let sizes: Vec<usize> = if dim == 1 {
+            vec![self.grid_1d]
+        } else {
+            GRID_2D.to_vec()
+        };
+        let (mut runs, bounds_note) = self.grid_runs(c, &mut params, &sizes)?;
         // Refinement: a real run at the surrogate's optimum joins the surrogate, until the
         // optimum stops moving. With two parameters the thin-plate spline between grid points
         // a decade apart is coarse, so each round also runs the optimum's four neighbours at a
@@ -472,6 +571,7 @@ impl Fitter<'_> {
             fitted,
             heldout,
             note: String::new(),
+            bounds_note,
         })
     }
 }

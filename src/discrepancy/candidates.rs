@@ -192,7 +192,7 @@ impl Candidate {
                                 "{m} {} {} 5 {}",
                                 fmt_real(values[0]),
                                 fmt_real(facts.bsizav),
-                                fmt_real(facts.bsizmn / 4.0)
+                                fmt_real(fines_size(facts.bsizmn))
                             ));
                         }
                     }
@@ -225,6 +225,14 @@ impl Candidate {
         }
         Ok(edits)
     }
+}
+
+/// The breakage candidate's dmin: the equivalent diameter (6V/π)^(1/3) of a cube of side
+/// BSIZMN, whose mass ρ·BSIZMN³ is the one the deck's time step is built for (engine.md §4.1).
+/// Fragments lighter than that would need a shorter step (a split cube's halves under the
+/// deck's DT grow unstable), so they leave the mechanics as fines.
+pub fn fines_size(bsizmn: f64) -> f64 {
+    (6.0 / std::f64::consts::PI).cbrt() * bsizmn
 }
 
 /// `old` scaled as the reference value goes from `reference` to `value` (the reference itself

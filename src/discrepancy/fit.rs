@@ -510,6 +510,49 @@ pub fn improvement_test(sse0: f64, sse1: f64, n: usize, k: usize, known_var: boo
     }
 }
 
+/// The largest box of grid indices (`sizes` points per axis, one or two axes) whose every
+/// point is `good`, at least `min` points along each axis: (low, high) corner indices, or None.
+/// Ties go to the box nearest the grid's low corner (the first found).
+pub fn largest_box(
+    sizes: &[usize],
+    min: usize,
+    good: &dyn Fn(&[usize]) -> bool,
+) -> Option<(Vec<usize>, Vec<usize>)> {
+    let ranges = |n: usize| -> Vec<(usize, usize)> {
+        (0..n)
+            .flat_map(|a| (a..n).map(move |b| (a, b)))
+            .filter(|(a, b)| b - a + 1 >= min)
+            .collect()
+    };
+    let mut best: Option<(usize, Vec<usize>, Vec<usize>)> = None;
+    let mut consider = |lo: Vec<usize>, hi: Vec<usize>| {
+        let count: usize = lo.iter().zip(&hi).map(|(a, b)| b - a + 1).product();
+        if best.as_ref().is_some_and(|b| b.0 >= count) {
+            return;
+        }
+        let all = if lo.len() == 1 {
+            (lo[0]..=hi[0]).all(|i| good(&[i]))
+        } else {
+            (lo[0]..=hi[0]).all(|i| (lo[1]..=hi[1]).all(|j| good(&[i, j])))
+        };
+        if all {
+            best = Some((count, lo, hi));
+        }
+    };
+    if sizes.len() == 1 {
+        for (a, b) in ranges(sizes[0]) {
+            consider(vec![a], vec![b]);
+        }
+    } else {
+        for (a, b) in ranges(sizes[0]) {
+            for (c, d) in ranges(sizes[1]) {
+                consider(vec![a, c], vec![b, d]);
+            }
+        }
+    }
+    best.map(|(_, lo, hi)| (lo, hi))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -596,5 +639,18 @@ mod tests {
         assert!(t[0].p_value < 1e-6, "{t:?}");
         let t = trend_tests("x", &x, &noise, &w);
         assert!(t[0].p_value > 0.05, "{t:?}");
+    }
+
+    #[test]
+    fn the_largest_good_box_leaves_out_the_failed_grid_points() {
+        // 1-D: runs fail at the two highest of seven points.
+        let b = largest_box(&[7], 3, &|i: &[usize]| i[0] < 5);
+        assert_eq!(b, Some((vec![0], vec![4])));
+        // Fewer than three good points in a row: none.
+        assert_eq!(largest_box(&[5], 3, &|i: &[usize]| i[0].is_multiple_of(2)), None);
+        // 2-D 6 × 4: a failed corner (5, 3) leaves the 5 × 4 box or the 6 × 3 box; 5 × 4 = 20
+        // points beat 6 × 3 = 18.
+        let b = largest_box(&[6, 4], 3, &|i: &[usize]| !(i[0] == 5 && i[1] == 3));
+        assert_eq!(b, Some((vec![0, 0], vec![4, 3])));
     }
 }

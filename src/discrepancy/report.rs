@@ -3,7 +3,7 @@
 //! its fitted parameters, and `extended.deck`, the same for the first condition, runnable as
 //! it is).
 
-use super::analysis::Verdict;
+use super::analysis::{Ranked, Verdict};
 use super::candidates::{self, Candidate, DeckFacts};
 use super::runs::DemModel;
 use super::study::Study;
@@ -332,6 +332,17 @@ fn markdown(study: &Study, v: &Verdict, plots: &[String], extended: Option<Candi
             r.improvement.as_ref().map_or("–".into(), |t| g(t.p_value)),
             g(r.surrogate_error)
         );
+    }
+    let narrowed: Vec<&Ranked> = v
+        .ranking
+        .iter()
+        .filter(|r| !r.bounds_note.is_empty())
+        .collect();
+    if !narrowed.is_empty() {
+        let _ = writeln!(s, "\nSearch bounds narrowed where runs failed:\n");
+        for r in narrowed {
+            let _ = writeln!(s, "- {}: {}", r.candidate, r.bounds_note);
+        }
     }
     let _ = writeln!(s, "\n## Plots\n");
     for p in plots {

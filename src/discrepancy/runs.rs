@@ -52,8 +52,18 @@ impl Prediction {
 
 /// What gives predictions: real runs ([`DemModel`]) or, in tests of the method, a formula.
 pub trait Model {
-    /// The predictions at `reqs`, in order.
-    fn predict(&mut self, reqs: &[Request]) -> anyhow::Result<Vec<Prediction>>;
+    /// The prediction at each of `reqs`, in order, or why its runs failed (a run that stopped,
+    /// e.g. unstable at that parameter value); the outer error is one that stops the study
+    /// (files that cannot be written, a deck that cannot be made).
+    fn predict_each(&mut self, reqs: &[Request])
+    -> anyhow::Result<Vec<Result<Prediction, String>>>;
+    /// The predictions at `reqs`, in order; the first failed request is an error.
+    fn predict(&mut self, reqs: &[Request]) -> anyhow::Result<Vec<Prediction>> {
+        self.predict_each(reqs)?
+            .into_iter()
+            .map(|r| r.map_err(|e| anyhow!(e)))
+            .collect()
+    }
     /// How many runs it has started (not counting those read back).
     fn runs_started(&self) -> usize {
         0
@@ -69,7 +79,8 @@ pub struct DemModel {
     jobs: usize,
     deck_name: String,
     response: Response,
-    cache: HashMap<String, f64>,
+    /// Each run's response, or why it has none (a failed run is not retried in a study).
+    cache: HashMap<String, Result<f64, String>>,
     started: usize,
     /// Print a line per batch on stderr.
     pub verbose: bool,
@@ -148,7 +159,10 @@ impl DemModel {
 }
 
 impl Model for DemModel {
-    fn predict(&mut self, reqs: &[Request]) -> anyhow::Result<Vec<Prediction>> {
+    fn predict_each(
+        &mut self,
+        reqs: &[Request],
+    ) -> anyhow::Result<Vec<Result<Prediction, String>>> {
         // Every (request, replicate) → member id; runs not yet read are started in one pool.
         let mut ids: Vec<Vec<String>> = Vec::new();
         let mut members: Vec<MemberPlan> = Vec::new();
@@ -226,28 +240,35 @@ impl Model for DemModel {
             for m in &members {
                 let dir = self.out.join(&m.id);
                 let rec = campaign::member::read_record(&dir);
-                match rec {
-                    Some(r) if r.status == "done" => {}
-                    Some(r) => bail!("run {} failed: {}", dir.display(), r.message),
-                    None => bail!("run {} did not finish", dir.display()),
-                }
-                let v = self
-                    .response
-                    .extract(&dir)
-                    .map_err(|e| anyhow!("run {}: {}: {e}", dir.display(), self.study.response))?;
-                if !v.is_finite() {
-                    bail!(
-                        "run {}: {} is not a number",
-                        dir.display(),
-                        self.study.response
-                    );
-                }
-                self.cache.insert(m.id.clone(), v);
+                let value = match rec {
+                    Some(r) if r.status == "done" => self
+                        .response
+                        .extract(&dir)
+                        .map_err(|e| format!("run {}: {}: {e}", dir.display(), self.study.response))
+                        .and_then(|v| {
+                            if v.is_finite() {
+                                Ok(v)
+                            } else {
+                                Err(format!(
+                                    "run {}: {} is not a number",
+                                    dir.display(),
+                                    self.study.response
+                                ))
+                            }
+                        }),
+                    Some(r) => Err(format!("run {} failed: {}", dir.display(), r.message)),
+                    None => Err(format!("run {} did not finish", dir.display())),
+                };
+                self.cache.insert(m.id.clone(), value);
             }
         }
         Ok(ids
             .iter()
-            .map(|row| Prediction::of(row.iter().map(|id| self.cache[id]).collect()))
+            .map(|row| {
+                let values: Result<Vec<f64>, String> =
+                    row.iter().map(|id| self.cache[id].clone()).collect();
+                values.map(Prediction::of)
+            })
             .collect())
     }
 

@@ -9,10 +9,17 @@ use super::study::{Condition, Study};
 
 /// A "simulation" of a load-cell reading: y = tanφ·(load + 26) + 10·ln(kn/2e7), with the
 /// friction and stiffness candidates changing tanφ and kn. The deck's values: 0.6 and 2e7.
-struct Formula;
+/// With `stable`, a friction outside that range fails as an unstable run would.
+#[derive(Default)]
+struct Formula {
+    stable: Option<(f64, f64)>,
+}
 
 impl Model for Formula {
-    fn predict(&mut self, reqs: &[Request]) -> anyhow::Result<Vec<Prediction>> {
+    fn predict_each(
+        &mut self,
+        reqs: &[Request],
+    ) -> anyhow::Result<Vec<Result<Prediction, String>>> {
         Ok(reqs
             .iter()
             .map(|r| {
@@ -23,7 +30,12 @@ impl Model for Formula {
                     Some((Candidate::Stiffness, v)) => kn = v[0],
                     _ => {}
                 }
-                Prediction::of(vec![tan * (load + 26.0) + 10.0 * (kn / 2e7_f64).ln()])
+                if self.stable.is_some_and(|(lo, hi)| tan < lo || tan > hi) {
+                    return Err(format!("stopped: unstable at tan φ = {tan}"));
+                }
+                Ok(Prediction::of(vec![
+                    tan * (load + 26.0) + 10.0 * (kn / 2e7_f64).ln(),
+                ]))
             })
             .collect())
     }
@@ -74,7 +86,7 @@ fn study(values: impl Fn(f64) -> f64, sd: f64) -> Study {
 #[test]
 fn a_hidden_friction_is_named_and_recovered() {
     let s = study(|l| 0.45 * (l + 26.0), 2.0);
-    let v = analyse(&s, &facts(), &mut Formula).unwrap();
+    let v = analyse(&s, &facts(), &mut Formula::default()).unwrap();
     assert!(v.discrepancy && v.p_value < 1e-6, "{v:?}");
     assert_eq!(v.cause, "friction");
     let p = v.parameter.as_ref().unwrap();
@@ -86,7 +98,7 @@ fn a_hidden_friction_is_named_and_recovered() {
 #[test]
 fn a_hidden_stiffness_is_named_and_recovered() {
     let s = study(|l| 0.6 * (l + 26.0) + 10.0 * 3.0_f64.ln(), 1.0);
-    let v = analyse(&s, &facts(), &mut Formula).unwrap();
+    let v = analyse(&s, &facts(), &mut Formula::default()).unwrap();
     assert_eq!(v.cause, "stiffness", "{v:?}");
     let p = v.parameter.as_ref().unwrap();
     assert!((p.value / 6e7 - 1.0).abs() < 0.1, "{p:?}");
@@ -95,7 +107,7 @@ fn a_hidden_stiffness_is_named_and_recovered() {
 #[test]
 fn noise_alone_is_no_discrepancy() {
     let s = study(|l| 0.6 * (l + 26.0), 1.0);
-    let v = analyse(&s, &facts(), &mut Formula).unwrap();
+    let v = analyse(&s, &facts(), &mut Formula::default()).unwrap();
     assert!(!v.discrepancy, "{v:?}");
     assert_eq!(v.cause, "none");
     assert_eq!(v.gain, 0.0);
@@ -110,7 +122,7 @@ fn unknown_noise_uses_t_and_f_tests() {
     for c in &mut s.conditions {
         c.sd.clear();
     }
-    let v = analyse(&s, &facts(), &mut Formula).unwrap();
+    let v = analyse(&s, &facts(), &mut Formula::default()).unwrap();
     assert!(v.tests[0].method.contains("one-sample t"), "{:?}", v.tests);
     assert_eq!(v.cause, "friction");
     assert!(
@@ -121,4 +133,41 @@ fn unknown_noise_uses_t_and_f_tests() {
             .method
             .contains("F")
     );
+}
+
+/// Runs that fail at part of the search grid (unstable above tan φ = 1.2 of the default
+/// 0.2–1.8) narrow the search to the grid points that ran, and the friction is still found.
+#[test]
+fn failed_grid_runs_narrow_the_search_instead_of_dropping_the_candidate() {
+    let s = study(|l| 0.45 * (l + 26.0), 2.0);
+    let mut m = Formula {
+        stable: Some((0.0, 1.2)),
+    };
+    let v = analyse(&s, &facts(), &mut m).unwrap();
+    assert_eq!(v.cause, "friction", "{v:?}");
+    let r = v
+        .ranking
+        .iter()
+        .find(|r| r.candidate == "friction")
+        .unwrap();
+    assert!(r.note.is_empty(), "{}", r.note);
+    assert!(
+        r.bounds_note.contains("runs failed at 2 of 7 grid points")
+            && r.bounds_note.contains("unstable"),
+        "{}",
+        r.bounds_note
+    );
+    let p = v.parameter.as_ref().unwrap();
+    assert!((p.value / 0.45 - 1.0).abs() < 0.02, "{p:?}");
+    // Nothing good enough left: the candidate is reported as failed, the others go on.
+    let mut m = Formula {
+        stable: Some((0.5, 0.7)),
+    };
+    let v = analyse(&s, &facts(), &mut m).unwrap();
+    let r = v
+        .ranking
+        .iter()
+        .find(|r| r.candidate == "friction")
+        .unwrap();
+    assert!(r.note.contains("leaving no box"), "{}", r.note);
 }

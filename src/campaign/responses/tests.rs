@@ -108,10 +108,17 @@ fn final_kinetic_energy_and_blocks_are_the_last_history_row() {
 }
 
 #[test]
-fn broken_mass_without_breakage_is_an_error_not_zero() {
+fn broken_mass_is_zero_without_breakage_and_the_last_row_with_it() {
+    // A run without BRKG has no breakage columns: nothing could break.
     let d = folder(&[("history.csv", HISTORY)]);
-    let e = get("broken_mass", d.path()).unwrap_err().0;
-    assert!(e.contains("this run has no breakage"), "{e}");
+    assert_eq!(get("broken_mass", d.path()), Ok(0.0));
+    let d = folder(&[("history.csv", "cycle,time,blocks\n")]);
+    assert!(
+        get("broken_mass", d.path())
+            .unwrap_err()
+            .0
+            .contains("no rows")
+    );
     let with = HISTORY
         .replace(
             "unbalanced_force_ratio\n",
