@@ -229,12 +229,43 @@ def write_lab(path, kpa, a):
     name = path.rsplit("/", 1)[-1].removesuffix(".deck")
     open(path, "w").write(lab_deck(kpa, name, genb, pts, a))
 
+# Breakable stones for the breakage demonstration (docs/mechanisms.md "Demonstrations"):
+# mat sigma0 d0 m dmin. sigma0 = 1 MPa at d0 = 5 cm, m = 3: a strength of the order of the
+# characteristic stress F/d^2 that the sample's strong chains reach at these normal stresses (a
+# few times sigma_n), chosen before running; dmin = 44 mm >= (6/pi)^(1/3) * BSIZMN = 43.4 mm,
+# the lightest fragment the deck's DT resolves (halves of the 45-55 mm stones are kept, smaller
+# pieces leave as fines).
+BRKG = (0, 1.0e6, 0.05, 3, 0.044)
+
+def brkg_deck(text, name, kpa):
+    """The quick deck `text` with BRKG switched on for the ballast after compaction and
+    trimming, just before the plate is made: the same sample as the deck without it, breakable
+    from the normal loading on."""
+    base = name.removesuffix("-brkg").replace("-brkg-", "-")
+    text = text.replace("// {0}: the large direct shear box".format(base),
+        "// {0}: the large direct shear box".format(name), 1)
+    note = ("// Breakable stones (BRKG, docs/mechanisms.md): from the normal loading on, the ballast (material 0)\n"
+            "// splits when F/d^2 exceeds its Weibull strength: sigma0 %.4g Pa at d0 %.4g m, m %.4g; fragments\n"
+            "// below dmin %.4g m leave as fines. history.csv: broken_mass, fines_mass, breaks. The same deck\n"
+            "// without the BRKG command is decks/%s.deck; docs/mechanisms.md \"Demonstrations\" gives both.\n"
+            % (BRKG[1], BRKG[2], BRKG[3], BRKG[4], base))
+    run_with = "// Run with: bloks3d run decks/%s.deck\n" % base
+    assert run_with in text
+    text = text.replace(run_with, note + "// Run with: bloks3d run decks/%s.deck\n" % name)
+    old = "CHNG\nTIMESTEP 0.1\n"
+    assert old in text
+    text = text.replace(old, old + "BRKG\n1\n// mat sigma0 d0 m dmin\n%d %.6g %.6g %.6g %.6g\n" % BRKG)
+    text = text.replace("// bloks3d-shear: 0:1:0.09:2\n16\n", "// bloks3d-shear: 0:1:0.09:2\n17\n")
+    return text
+
 def main():
     pts = points()
     genb = "GENB\nLIBRARY\n%d\n0\n" % len(pts) + "".join("%.4f %.4f %.4f\n" % p for p in pts)
     for kpa, name in NORMAL_STRESSES:
         text = HEAD.format(name=name, kpa=kpa, n=len(pts)) + INIT + MASTERS + genb + TAIL.format(pa=kpa * 1000)
         open("decks/%s.deck" % name, "w").write(text)
+        bname = name + "-brkg" if kpa == 158 else name.replace("-%d" % kpa, "-brkg-%d" % kpa)
+        open("decks/%s.deck" % bname, "w").write(brkg_deck(text, bname, kpa))
         lab = name.replace("shearbox-quick", "shearbox-lab")
         write_lab("decks/%s.deck" % lab, kpa, APPARATUS)
 
