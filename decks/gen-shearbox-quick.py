@@ -229,33 +229,57 @@ def write_lab(path, kpa, a):
     name = path.rsplit("/", 1)[-1].removesuffix(".deck")
     open(path, "w").write(lab_deck(kpa, name, genb, pts, a))
 
-# Breakable stones for the breakage demonstration (docs/mechanisms.md "Demonstrations"):
-# mat sigma0 d0 m dmin. sigma0 = 1 MPa at d0 = 5 cm, m = 3: a strength of the order of the
-# characteristic stress F/d^2 that the sample's strong chains reach at these normal stresses (a
-# few times sigma_n), chosen before running; dmin = 44 mm >= (6/pi)^(1/3) * BSIZMN = 43.4 mm,
-# the lightest fragment the deck's DT resolves (halves of the 45-55 mm stones are kept, smaller
-# pieces leave as fines).
-BRKG = (0, 1.0e6, 0.05, 3, 0.044)
+# The breakage demonstration (docs/mechanisms.md "Demonstrations"): the quick deck at 158 and
+# 317 kPa with breakable ballast from the normal loading on, and the same deck without the BRKG
+# command (its baseline: same DT, same sample). BRKG record: mat sigma0 d0 m dmin. m = 3;
+# sigma0 = 2 MPa at d0 = 5 cm: the Weibull law applied to the stone stresses F/d^2 of the
+# unbreakable sample under 317 kPa before shearing (shearbox-quick-317, VTK at cycle 27000)
+# predicts 5.6% of the stones to fail. dmin = 31 mm keeps the halves of the stones (equivalent
+# diameters 40-50 mm; halves 32-40 mm), so DT is cut to 0.06 of the critical step of
+# rho*BSIZMN^3 (CHNG TIMESTEP 0.06 instead of 0.1): a 31 mm fragment's mass is 0.36 of the
+# reference mass, and sqrt(0.36) = 0.6.
+BRKG = (0, 2.0e6, 0.05, 3, 0.031)
+BRKG_TIMESTEP = 0.06
+DT_01 = 1.50754e-5  # DT after CHNG TIMESTEP 0.1 (from a run)
 
-def brkg_deck(text, name, kpa):
-    """The quick deck `text` with BRKG switched on for the ballast after compaction and
-    trimming, just before the plate is made: the same sample as the deck without it, breakable
-    from the normal loading on."""
-    base = name.removesuffix("-brkg").replace("-brkg-", "-")
+def brkg_deck(text, name, base, with_brkg):
+    """The quick deck `text` (written as decks/`base`.deck) at DT 0.06 instead of 0.1 from the
+    trimming on, the loading and shearing stages as long in time; with BRKG switched on for the
+    ballast just before the plate is made when `with_brkg`."""
     text = text.replace("// {0}: the large direct shear box".format(base),
         "// {0}: the large direct shear box".format(name), 1)
-    note = ("// Breakable stones (BRKG, docs/mechanisms.md): from the normal loading on, the ballast (material 0)\n"
-            "// splits when F/d^2 exceeds its Weibull strength: sigma0 %.4g Pa at d0 %.4g m, m %.4g; fragments\n"
-            "// below dmin %.4g m leave as fines. history.csv: broken_mass, fines_mass, breaks. The same deck\n"
-            "// without the BRKG command is decks/%s.deck; docs/mechanisms.md \"Demonstrations\" gives both.\n"
-            % (BRKG[1], BRKG[2], BRKG[3], BRKG[4], base))
+    other = name.replace("-brkg-", "-nobrkg-") if with_brkg else name.replace("-nobrkg-", "-brkg-")
+    if with_brkg:
+        note = ("// BREAKAGE DEMONSTRATION (docs/mechanisms.md \"Demonstrations\"): decks/%s.deck with\n"
+                "// DT 0.06 (CHNG TIMESTEP) and breakable ballast (BRKG) from the normal loading on: a stone\n"
+                "// splits when F/d^2 exceeds its Weibull strength (sigma0 %.4g Pa at d0 %.4g m, m %.4g);\n"
+                "// fragments below dmin %.4g m leave as fines. history.csv: broken_mass, fines_mass, breaks;\n"
+                "// shear.csv and the printed peak_shear_stress_kpa. Baseline (BRKG removed): decks/%s.deck.\n"
+                % (base, BRKG[1], BRKG[2], BRKG[3], BRKG[4], other))
+    else:
+        note = ("// BREAKAGE DEMONSTRATION, baseline (docs/mechanisms.md \"Demonstrations\"): decks/%s.deck\n"
+                "// with DT 0.06 (CHNG TIMESTEP) from the trimming on; decks/%s.deck is this deck with BRKG.\n"
+                % (base, other))
     run_with = "// Run with: bloks3d run decks/%s.deck\n" % base
     assert run_with in text
     text = text.replace(run_with, note + "// Run with: bloks3d run decks/%s.deck\n" % name)
     old = "CHNG\nTIMESTEP 0.1\n"
     assert old in text
-    text = text.replace(old, old + "BRKG\n1\n// mat sigma0 d0 m dmin\n%d %.6g %.6g %.6g %.6g\n" % BRKG)
-    text = text.replace("// bloks3d-shear: 0:1:0.09:2\n16\n", "// bloks3d-shear: 0:1:0.09:2\n17\n")
+    new = "CHNG\nTIMESTEP %g\n" % BRKG_TIMESTEP
+    if with_brkg:
+        new += "BRKG\n1\n// mat sigma0 d0 m dmin\n%d %.6g %.6g %.6g %.6g\n" % BRKG
+        text = text.replace("// bloks3d-shear: 0:1:0.09:2\n16\n", "// bloks3d-shear: 0:1:0.09:2\n17\n")
+    text = text.replace(old, new)
+    text = text.replace("DT is cut to 0.1/0.15 of INIT's", "DT is cut to %g/0.15 of INIT's" % BRKG_TIMESTEP)
+    dt = DT_01 * BRKG_TIMESTEP / 0.1
+    load = int(round(7000 * DT_01 / dt))
+    old_load = "RUNN\n7000 500 7000 7000\nMBLK\n"
+    assert old_load in text
+    text = text.replace(old_load, "RUNN\n%d 500 %d %d\nMBLK\n" % (load, load, load))
+    shear = int(0.025 / 0.1 / dt) + 400
+    old_shear = "0.025 0.1\nRUNN\n17000 500 17000 17000\n"
+    assert old_shear in text
+    text = text.replace(old_shear, "0.025 0.1\nRUNN\n%d 500 %d %d\n" % (shear, shear, shear))
     return text
 
 def main():
@@ -264,8 +288,10 @@ def main():
     for kpa, name in NORMAL_STRESSES:
         text = HEAD.format(name=name, kpa=kpa, n=len(pts)) + INIT + MASTERS + genb + TAIL.format(pa=kpa * 1000)
         open("decks/%s.deck" % name, "w").write(text)
-        bname = name + "-brkg" if kpa == 158 else name.replace("-%d" % kpa, "-brkg-%d" % kpa)
-        open("decks/%s.deck" % bname, "w").write(brkg_deck(text, bname, kpa))
+        if kpa in (158, 317):
+            for b in (True, False):
+                bname = "shearbox-%s-%d" % ("brkg" if b else "nobrkg", kpa)
+                open("decks/%s.deck" % bname, "w").write(brkg_deck(text, bname, name, b))
         lab = name.replace("shearbox-quick", "shearbox-lab")
         write_lab("decks/%s.deck" % lab, kpa, APPARATUS)
 
