@@ -131,12 +131,14 @@ RUNN
         body += "BRKG\n1\n// mat sigma0 d0 m dmin\n%d %.6g %.6g %.6g %.6g\n" % BRKG
     dur = n / hz
     ncyc = int(round(dur / (DT_01 * BRKG_TIMESTEP / 0.1))) + 2000
+    nplot = int(round(0.25 / hz / (DT_01 * BRKG_TIMESTEP / 0.1)))
     body += f"""MBLK
 1
 // plate: x, y locked; {f0:g} N down, plus the pulse train 11 0 2 0 0 -1 amplitude f rest duration
 1 0 4 {LOCKS} 2 0 2 0 0 -1 {f0:g} 0 11 0 2 0 0 -1 {amp:g} {hz:g} {rest:g} {dur:g}
+// VTK plots every {0.25 / hz:g} s: every fourth at a pulse's peak
 RUNN
-{ncyc} 1000 {ncyc} {ncyc}
+{ncyc} 1000 {nplot} {ncyc}
 """
     deck(name, head, body, 12 + (1 if with_brkg else 0))
 
