@@ -10,7 +10,7 @@ mechanism command:
   tie-cycles(-wear).deck       the plate, pressed down, pushed sideways back and forth, with/without WEAR
 
 Every deck makes the same sample (seeded start points, the run's seed for the library draws):
-dropped from a grid, settled with global damping under the plate's weight. The mechanism is
+dropped from a grid, settled under gravity with the plate on top. The mechanism is
 switched on after that, so the two decks of a pair are the same run up to it. Run from the
 repository root; the decks are checked in."""
 import random
@@ -22,7 +22,6 @@ _spec = spec_from_file_location("gsq", __file__.replace("gen-mech-demos.py", "ge
 _gsq = module_from_spec(_spec)
 _spec.loader.exec_module(_gsq)
 BRKG = _gsq.BRKG
-BRKG_TIMESTEP = _gsq.BRKG_TIMESTEP  # the DT fraction that resolves a fragment of dmin
 DT_01 = 1.50754e-5  # DT at FRAC 0.1 (kn 2e7, BSIZMN 0.035, 26 kN/m3)
 
 PLATE_AREA = 0.174 * 0.174  # m2
@@ -59,9 +58,9 @@ INIT = """INIT
 2
 0.045 0.0
 0.055 1.0
-// CTDGRT GLDGRT FRAC POWER2 (global damping 0.3 while the sample settles; DT = 0.1 of the
-// critical step of the reference mass rho*BSIZMN^3, as in the quick shear box)
-0.2 0.3 0.1 1
+// CTDGRT GLDGRT FRAC POWER2 (no global damping: it would cap the fall speed at g/alpha; DT = 0.1
+// of the critical step of the reference mass rho*BSIZMN^3, as in the quick shear box)
+0.2 0.0 0.1 1
 // IXBOXES IYBOXES IZBOXES BSIZE
 16 16 16 0.05
 ABND
@@ -90,9 +89,7 @@ def genb():
     return "GENB\nLIBRARY\n%d\n0\n" % len(pts) + "".join("%.4f %.4f %.4f\n" % p for p in pts)
 
 SETTLE = """RUNN
-30000 1000 30000 30000
-CHNG
-GLDGRT 0.0
+40000 1000 40000 40000
 """
 
 LOCKS = "1 0 0 1 0 0 0 0 1 0 1 0 1 0 0 0"  # x and y locked (MBLK reads speed)
@@ -110,17 +107,14 @@ def pulses(with_brkg):
 // under a 0.174 x 0.174 m plate (master 0), settled, then pressed by {f0:g} N and a half-sine
 // pulse train of {amp:g} N more (bctype 11: {hz:g} Hz, {rest:g} s rest, {n} pulses; peak
 // {(f0 + amp) / PLATE_AREA / 1e3:.0f} kPa, thesis Fig. 6.3's pulse at a shorter period).
-// masters.csv: the plate's z (master 0); its settlement from the first pulse on. DT is cut to
-// {BRKG_TIMESTEP:g} of the critical step after settling (CHNG TIMESTEP), for BRKG's fragments.
+// masters.csv: the plate's z (master 0); its settlement from the first pulse on.
 """
     if with_brkg:
         head += ("// BRKG from the first pulse on (the same record as decks/shearbox-quick-brkg.deck);\n"
                  "// history.csv: broken_mass, fines_mass, breaks. Without it: decks/oedo-pulses.deck.\n")
     else:
         head += "// The same deck with BRKG (from the first pulse on): decks/oedo-pulses-brkg.deck.\n"
-    body = f"""CHNG
-TIMESTEP {BRKG_TIMESTEP:g}
-MBLK
+    body = f"""MBLK
 1
 // plate: x, y locked; a constant {f0:g} N down on z (its weight adds)
 1 0 3 {LOCKS} 2 0 2 0 0 -1 {f0:g} 0
@@ -130,8 +124,8 @@ RUNN
     if with_brkg:
         body += "BRKG\n1\n// mat sigma0 d0 m dmin\n%d %.6g %.6g %.6g %.6g\n" % BRKG
     dur = n / hz
-    ncyc = int(round(dur / (DT_01 * BRKG_TIMESTEP / 0.1))) + 2000
-    nplot = int(round(0.25 / hz / (DT_01 * BRKG_TIMESTEP / 0.1)))
+    ncyc = int(round(dur / DT_01)) + 2000
+    nplot = int(round(0.25 / hz / DT_01))
     body += f"""MBLK
 1
 // plate: x, y locked; {f0:g} N down, plus the pulse train 11 0 2 0 0 -1 amplitude f rest duration
@@ -140,7 +134,7 @@ RUNN
 RUNN
 {ncyc} 1000 {nplot} {ncyc}
 """
-    deck(name, head, body, 12 + (1 if with_brkg else 0))
+    deck(name, head, body, 10 + (1 if with_brkg else 0))
 
 def stiffness(with_hrtz):
     loads = (300.0, 1200.0, 4800.0)
@@ -173,7 +167,7 @@ RUNN
 12000 1000 12000 12000
 """
             n += 2
-    deck(name, head, body, 7 + n)
+    deck(name, head, body, 6 + n)
 
 def tie(with_wear):
     load, amp, hz, n = 1000.0, 0.005, 4.0, 5
@@ -211,7 +205,7 @@ RUNN
 {ncyc} 500 {ncyc} {ncyc}
 """
     k += 2
-    deck(name, head, body, 7 + k)
+    deck(name, head, body, 6 + k)
 
 def main():
     for b in (False, True):

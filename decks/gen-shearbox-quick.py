@@ -229,70 +229,37 @@ def write_lab(path, kpa, a):
     name = path.rsplit("/", 1)[-1].removesuffix(".deck")
     open(path, "w").write(lab_deck(kpa, name, genb, pts, a))
 
-# The breakage demonstration (docs/mechanisms.md "Demonstrations"): the quick deck at 158 and
-# 317 kPa at DT 0.06 instead of 0.1 from the trimming on (shearbox-nobrkg-*, the baselines),
-# and decks that shear the same loaded sample with breakable ballast (shearbox-brkg-*): they
-# read the baseline's restart written at the end of the normal loading (RRST), switch BRKG on
-# and shear as the baseline does. BRKG record: mat sigma0 d0 m dmin. m = 3; sigma0 = 5 MPa at
-# d0 = 5 cm: the Weibull law applied to the stone stresses F/d^2 of the unbreakable sample at the
-# end of shearing at 317 kPa (shearbox-quick-317, VTK at cycle 44000) predicts 3.7% of the stones
-# to fail (lower strengths, switched on from the normal loading, crushed the sample under the
-# normal load: docs/mechanisms.md). dmin = 31 mm keeps the halves of most stones (equivalent
-# diameters 37-50 mm), so DT is cut to 0.06 of the critical step of rho*BSIZMN^3 (CHNG TIMESTEP
-# 0.06 instead of 0.1): a 31 mm fragment's mass is 0.36 of the reference mass, sqrt(0.36) = 0.6.
-BRKG = (0, 5.0e6, 0.05, 3, 0.031)
-BRKG_TIMESTEP = 0.06
-DT_01 = 1.50754e-5  # DT after CHNG TIMESTEP 0.1 (from a run)
+# Breakable stones for the breakage demonstration (docs/mechanisms.md "Demonstrations"): the
+# quick deck at 158 and 317 kPa with BRKG switched on just before the plate is made (the same
+# sample as the deck without it). Record: mat sigma0 d0 m dmin. sigma0 = 1 MPa at d0 = 5 cm,
+# m = 3: chosen before running as a strength of the order of the characteristic stress F/d^2
+# that strong chains reach at these normal stresses (a few times sigma_n); dmin = 44 mm >=
+# (6/pi)^(1/3) * BSIZMN = 43.4 mm, the lightest fragment the deck's DT resolves. The stones'
+# equivalent diameters are 37-50 mm (median 44 mm), so most fragments leave as fines: a stone
+# that breaks is crushed. (Halves kept, dmin 31 mm at DT 0.06, stopped on the overlap guard:
+# docs/mechanisms.md "Demonstrations".)
+BRKG = (0, 1.0e6, 0.05, 3, 0.044)
 
-def dt06_deck(text, name, base):
-    """The quick deck `text` (written as decks/`base`.deck) at DT 0.06 instead of 0.1 from the
-    trimming on, the loading and shearing stages as long in time: the breakage baseline."""
+def brkg_deck(text, name, kpa):
+    """The quick deck `text` with BRKG switched on for the ballast after compaction and
+    trimming, just before the plate is made: the same sample as the deck without it, breakable
+    from the normal loading on."""
+    base = name.removesuffix("-brkg").replace("-brkg-", "-")
     text = text.replace("// {0}: the large direct shear box".format(base),
         "// {0}: the large direct shear box".format(name), 1)
-    brkg = name.replace("-nobrkg-", "-brkg-")
-    note = ("// BREAKAGE DEMONSTRATION, baseline (docs/mechanisms.md \"Demonstrations\"): decks/%s.deck\n"
-            "// with DT %g (CHNG TIMESTEP) from the trimming on. decks/%s.deck shears the sample of this\n"
-            "// deck's restart after the normal loading (%s_%%d) with breakable stones.\n"
-            % (base, BRKG_TIMESTEP, brkg, name))
+    note = ("// Breakable stones (BRKG, docs/mechanisms.md): from the normal loading on, the ballast (material 0)\n"
+            "// splits when F/d^2 exceeds its Weibull strength: sigma0 %.4g Pa at d0 %.4g m, m %.4g; fragments\n"
+            "// below dmin %.4g m leave as fines. history.csv: broken_mass, fines_mass, breaks. The same deck\n"
+            "// without the BRKG command is decks/%s.deck; docs/mechanisms.md \"Demonstrations\" gives both.\n"
+            % (BRKG[1], BRKG[2], BRKG[3], BRKG[4], base))
     run_with = "// Run with: bloks3d run decks/%s.deck\n" % base
     assert run_with in text
     text = text.replace(run_with, note + "// Run with: bloks3d run decks/%s.deck\n" % name)
     old = "CHNG\nTIMESTEP 0.1\n"
     assert old in text
-    text = text.replace(old, "CHNG\nTIMESTEP %g\n" % BRKG_TIMESTEP)
-    text = text.replace("DT is cut to 0.1/0.15 of INIT's", "DT is cut to %g/0.15 of INIT's" % BRKG_TIMESTEP)
-    dt = DT_01 * BRKG_TIMESTEP / 0.1
-    load = int(round(7000 * DT_01 / dt))
-    text = text.replace("_%d) with breakable", "_%d) with breakable" % load)
-    old_load = "RUNN\n7000 500 7000 7000\nMBLK\n"
-    assert old_load in text
-    text = text.replace(old_load, "RUNN\n%d 500 %d %d\nMBLK\n" % (load, load, load))
-    shear = int(0.025 / 0.1 / dt) + 400
-    old_shear = "0.025 0.1\nRUNN\n17000 500 17000 17000\n"
-    assert old_shear in text
-    text = text.replace(old_shear, "0.025 0.1\nRUNN\n%d 500 %d %d\n" % (shear, shear, shear))
-    restart = "%s_%d" % (name, load)
-    return text, restart, text[text.index("MBLK\n1\n// master 0 (lower box)"):]
-
-def brkg_deck(name, base, kpa, restart, shear_stage):
-    """The breakable-stone shear of the baseline `base`'s sample: RRST of its restart after the
-    normal loading (in OUT, or in decks/`base`/, the baseline's default run folder), BRKG, the
-    baseline's shearing stage."""
-    return (
-        "// {name}: breakage in the quick shear box at {kpa} kPa (docs/mechanisms.md \"Demonstrations\").\n"
-        "// The sample of decks/{base}.deck (DT {ts:g}), read from its restart at the end of the normal\n"
-        "// loading ({restart}), is sheared as that deck shears it (lower box 25 mm in +x at 0.1 m/s,\n"
-        "// ring held, plate at {kpa} kPa), with breakable ballast (BRKG): a stone splits when F/d^2\n"
-        "// exceeds its Weibull strength (sigma0 {s0:g} Pa at d0 {d0:g} m, m {m:g}); fragments below dmin\n"
-        "// {dmin:g} m leave as fines. history.csv: broken_mass, fines_mass, breaks; shear.csv and the printed\n"
-        "// peak_shear_stress_kpa against the baseline's. Written by decks/gen-shearbox-quick.py.\n"
-        "// Run with: bloks3d run decks/{base}.deck, then bloks3d run decks/{name}.deck (RRST finds the\n"
-        "// restart in decks/{base}/; with --out OUT, copy it to OUT/{base}/ first).\n"
-        "// bloks3d-library: ../libraries/shearbox-poly12.lib\n"
-        "// bloks3d-shear: 0:1:0.09:2\n"
-        "4\nRRST\n{base}/{restart}\nBRKG\n1\n// mat sigma0 d0 m dmin\n{rec}\n{shear}"
-    ).format(name=name, kpa=kpa, base=base, ts=BRKG_TIMESTEP, restart=restart, s0=BRKG[1], d0=BRKG[2],
-             m=BRKG[3], dmin=BRKG[4], rec="%d %.6g %.6g %.6g %.6g" % BRKG, shear=shear_stage)
+    text = text.replace(old, old + "BRKG\n1\n// mat sigma0 d0 m dmin\n%d %.6g %.6g %.6g %.6g\n" % BRKG)
+    text = text.replace("// bloks3d-shear: 0:1:0.09:2\n16\n", "// bloks3d-shear: 0:1:0.09:2\n17\n")
+    return text
 
 def main():
     pts = points()
@@ -301,11 +268,8 @@ def main():
         text = HEAD.format(name=name, kpa=kpa, n=len(pts)) + INIT + MASTERS + genb + TAIL.format(pa=kpa * 1000)
         open("decks/%s.deck" % name, "w").write(text)
         if kpa in (158, 317):
-            base = "shearbox-nobrkg-%d" % kpa
-            t06, restart, shear_stage = dt06_deck(text, base, name)
-            open("decks/%s.deck" % base, "w").write(t06)
-            bname = "shearbox-brkg-%d" % kpa
-            open("decks/%s.deck" % bname, "w").write(brkg_deck(bname, base, kpa, restart, shear_stage))
+            bname = name + "-brkg" if kpa == 158 else name.replace("-%d" % kpa, "-brkg-%d" % kpa)
+            open("decks/%s.deck" % bname, "w").write(brkg_deck(text, bname, kpa))
         lab = name.replace("shearbox-quick", "shearbox-lab")
         write_lab("decks/%s.deck" % lab, kpa, APPARATUS)
 
