@@ -79,9 +79,6 @@ LIBRARY
 2 1 2 0.6 0 0 0
 0.4 0.4 0.36
 2 1 0 0 1 0 0 0 0 1 0 1 0 1 0 0 0
-SKCT
-1
-1 2
 """
 
 def genb():
@@ -99,9 +96,22 @@ def deck(name, head, body, ncmd):
     text += "%d\n" % ncmd + INIT + genb() + SETTLE + body
     open("decks/%s.deck" % name, "w").write(text)
 
-def pulses(with_brkg):
+# WEAR's w0: the frictional work booked to the most worn surface per load cycle in
+# tie-cycles.deck (0.040 J in 5 cycles: 0.008 J), rounded; a first choice of 10 J (from an
+# estimate of the lateral force) wore nothing (docs/mechanisms.md "Demonstrations").
+W0 = 0.01
+
+# BRKG variant "halves": dmin 31 mm keeps the halves of most stones, at DT 0.06 of the critical
+# step (a 31 mm fragment's mass is 0.36 of rho*BSIZMN^3; sqrt(0.36) = 0.6).
+HALVES = (0, 1.0e6, 0.05, 3, 0.031)
+
+def pulses(with_brkg, halves=False):
     f0, amp, hz, rest, n = 600.0, 9000.0, 5.0, 0.1, 8
     name = "oedo-pulses-brkg" if with_brkg else "oedo-pulses"
+    if halves:
+        name += "-halves" if with_brkg else "-dt06"
+    brkg = HALVES if halves else BRKG
+    dt = DT_01 * (0.6 if halves else 1.0)
     head = f"""// {name}: breakage raising settlement under repeated load (docs/mechanisms.md
 // "Demonstrations"). A mini-oedometer: 27 stones (45-55 mm) in a frictionless 0.21 x 0.21 m box
 // under a 0.174 x 0.174 m plate (master 0), settled, then pressed by {f0:g} N and a half-sine
@@ -109,12 +119,18 @@ def pulses(with_brkg):
 // {(f0 + amp) / PLATE_AREA / 1e3:.0f} kPa, thesis Fig. 6.3's pulse at a shorter period).
 // masters.csv: the plate's z (master 0); its settlement from the first pulse on.
 """
-    if with_brkg:
+    if halves:
+        head += ("// DT 0.06 of the critical step from the settled sample on (CHNG TIMESTEP), and BRKG's dmin\n"
+                 "// 31 mm, so the halves of most stones are kept. %s\n"
+                 % ("BRKG from the first pulse on; without it: decks/oedo-pulses-dt06.deck." if with_brkg
+                    else "The same deck with BRKG: decks/oedo-pulses-brkg-halves.deck."))
+    elif with_brkg:
         head += ("// BRKG from the first pulse on (the same record as decks/shearbox-quick-brkg.deck);\n"
                  "// history.csv: broken_mass, fines_mass, breaks. Without it: decks/oedo-pulses.deck.\n")
     else:
         head += "// The same deck with BRKG (from the first pulse on): decks/oedo-pulses-brkg.deck.\n"
-    body = f"""MBLK
+    body = "CHNG\nTIMESTEP 0.06\n" if halves else ""
+    body += f"""MBLK
 1
 // plate: x, y locked; a constant {f0:g} N down on z (its weight adds)
 1 0 3 {LOCKS} 2 0 2 0 0 -1 {f0:g} 0
@@ -122,10 +138,10 @@ RUNN
 15000 1000 15000 15000
 """
     if with_brkg:
-        body += "BRKG\n1\n// mat sigma0 d0 m dmin\n%d %.6g %.6g %.6g %.6g\n" % BRKG
+        body += "BRKG\n1\n// mat sigma0 d0 m dmin\n%d %.6g %.6g %.6g %.6g\n" % brkg
     dur = n / hz
-    ncyc = int(round(dur / DT_01)) + 2000
-    nplot = int(round(0.25 / hz / DT_01))
+    ncyc = int(round(dur / dt)) + 2000
+    nplot = int(round(0.25 / hz / dt))
     body += f"""MBLK
 1
 // plate: x, y locked; {f0:g} N down, plus the pulse train 11 0 2 0 0 -1 amplitude f rest duration
@@ -134,7 +150,7 @@ RUNN
 RUNN
 {ncyc} 1000 {nplot} {ncyc}
 """
-    deck(name, head, body, 10 + (1 if with_brkg else 0))
+    deck(name, head, body, 9 + (1 if with_brkg else 0) + (1 if halves else 0))
 
 def stiffness(with_hrtz):
     loads = (300.0, 1200.0, 4800.0)
@@ -167,7 +183,7 @@ RUNN
 12000 1000 12000 12000
 """
             n += 2
-    deck(name, head, body, 6 + n)
+    deck(name, head, body, 5 + n)
 
 def tie(with_wear):
     load, amp, hz, n = 1000.0, 0.005, 4.0, 5
@@ -180,7 +196,7 @@ def tie(with_wear):
 // its peak |fx_mean| in each cycle. mechanisms.csv: friction_work, max_surface_wear.
 """
     if with_wear:
-        head += ("// WEAR (ballast-ballast and ballast-plate: tan phi_r 0.3, w0 10 J) from the first push\n"
+        head += (f"// WEAR (ballast-ballast and ballast-plate: tan phi_r 0.3, w0 {W0:g} J) from the first push\n"
                  "// on. Without it: decks/tie-cycles.deck.\n")
     else:
         head += "// The same deck with WEAR: decks/tie-cycles-wear.deck.\n"
@@ -193,7 +209,7 @@ RUNN
 """
     k = 2
     if with_wear:
-        body += "WEAR\n2\n// mat1 mat2 tanphi_r w0 (J)\n0 0 0.3 10\n0 2 0.3 10\n"
+        body += "WEAR\n2\n// mat1 mat2 tanphi_r w0 (J)\n0 0 0.3 %g\n0 2 0.3 %g\n" % (W0, W0)
         k += 1
     dur = n / hz
     ncyc = int(round(dur / 1.50754e-5)) + 1000
@@ -205,11 +221,12 @@ RUNN
 {ncyc} 500 {ncyc} {ncyc}
 """
     k += 2
-    deck(name, head, body, 6 + k)
+    deck(name, head, body, 5 + k)
 
 def main():
     for b in (False, True):
         pulses(b)
+        pulses(b, halves=True)
         stiffness(b)
         tie(b)
 
