@@ -91,7 +91,25 @@ SETTLE = """RUNN
 
 LOCKS = "1 0 0 1 0 0 0 0 1 0 1 0 1 0 0 0"  # x and y locked (MBLK reads speed)
 
+# Measured (docs/mechanisms.md "Demonstrations"; seed 20100, one thread): written into each deck.
+MEASURED = {
+    "oedo-pulses": "plate settlement after the 8th pulse 0.001 mm (at most 0.027 mm at a rest): elastic.",
+    "oedo-pulses-brkg": "the first pulse crushes all 27 stones (35 splits, 62 fines, 3.57 kg); the plate\n"
+                        "// settles 90.8 mm onto the floor (0.001 mm without BRKG).",
+    "oedo-pulses-dt06": "plate settlement after the 8th pulse 0.000 mm: elastic.",
+    "oedo-pulses-brkg-halves": "all 27 stones crushed within 0.036 s of the first pulse (93 splits, 120\n"
+                               "// fines); the plate settles 90.8 mm onto the floor (0.000 mm without BRKG).",
+    "tie-cycles": "peak |fx_mean| in cycles 1-5: 60.5, 63.6, 54.5, 41.8, 26.5 N.",
+    "tie-cycles-wear": "peak |fx_mean| in cycles 1-5: 8.7, 38.7, 18.1, 4.7, 6.5 N (60.5 ... 26.5 N\n"
+                       "// without WEAR); most worn surface W = 0.022 J. The difference is within the\n"
+                       "// run-to-run scatter of this bed (docs/mechanisms.md): not a measurement of wear.",
+    "oedo-stiffness": "reload stiffness 2.93e7, 2.93e7, 3.08e7 N/m at F = 300, 1200, 4800 N (F^0.018).",
+    "oedo-stiffness-hrtz": "reload stiffness 5.09e6, 7.37e6, 9.86e6 N/m at F = 300, 1200, 4800 N\n"
+                           "// (F^0.238, x1.94; linear: F^0.018, x1.05).",
+}
+
 def deck(name, head, body, ncmd):
+    head = head.rstrip("\n") + "\n// Measured: " + MEASURED[name] + "\n"
     text = head.rstrip("\n") + "\n// bloks3d-library: ../libraries/shearbox-poly12.lib\n"
     text += "%d\n" % ncmd + INIT + genb() + SETTLE + body
     open("decks/%s.deck" % name, "w").write(text)

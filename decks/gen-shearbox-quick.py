@@ -252,9 +252,17 @@ def brkg_deck(text, name, kpa):
             "// below dmin %.4g m leave as fines. history.csv: broken_mass, fines_mass, breaks. The same deck\n"
             "// without the BRKG command is decks/%s.deck; docs/mechanisms.md \"Demonstrations\" gives both.\n"
             % (BRKG[1], BRKG[2], BRKG[3], BRKG[4], base))
+    measured = {
+        158: "// Measured (seed 20100): the plate's pressure BC never reaches 158 kPa (reaction at most\n"
+             "// 4.8 kN of 14.2 kN): it stays a piston at 0.5 m/s and crushes the sample (280 splits,\n"
+             "// 30.3 kg broken and to fines); peak shear stress 0.1 kPa against 213 kPa without BRKG.\n",
+        317: "// Measured (seed 20100): the plate's pressure BC never reaches 317 kPa (at most 53 kPa):\n"
+             "// it stays a piston at 0.5 m/s and crushes the sample (172 splits, 20.1 kg broken, 17.9 kg\n"
+             "// fines); peak shear stress 0.1 kPa against 369.4 kPa without BRKG. Not the intended demo.\n",
+    }[kpa]
     run_with = "// Run with: bloks3d run decks/%s.deck\n" % base
     assert run_with in text
-    text = text.replace(run_with, note + "// Run with: bloks3d run decks/%s.deck\n" % name)
+    text = text.replace(run_with, note + measured + "// Run with: bloks3d run decks/%s.deck\n" % name)
     old = "CHNG\nTIMESTEP 0.1\n"
     assert old in text
     text = text.replace(old, old + "BRKG\n1\n// mat sigma0 d0 m dmin\n%d %.6g %.6g %.6g %.6g\n" % BRKG)
