@@ -101,8 +101,9 @@ MEASURED = {
                                "// fines); the plate settles 90.8 mm onto the floor (0.000 mm without BRKG).",
     "tie-cycles": "peak |fx_mean| in cycles 1-5: 60.5, 63.6, 54.5, 41.8, 26.5 N.",
     "tie-cycles-wear": "peak |fx_mean| in cycles 1-5: 8.7, 38.7, 18.1, 4.7, 6.5 N (60.5 ... 26.5 N\n"
-                       "// without WEAR); most worn surface W = 0.022 J. The difference is within the\n"
-                       "// run-to-run scatter of this bed (docs/mechanisms.md): not a measurement of wear.",
+                       "// without WEAR); most worn surface W = 0.022 J. Over seeds 20100-20104 (--seed):\n"
+                       "// means 39, 19, 17, 11, 16 N against 80, 35, 122, 109, 54 N without WEAR, lower in\n"
+                       "// cycles 2-5 for every seed; the seeds scatter as much (docs/mechanisms.md).",
     "oedo-stiffness": "reload stiffness 2.93e7, 2.93e7, 3.08e7 N/m at F = 300, 1200, 4800 N (F^0.018).",
     "oedo-stiffness-hrtz": "reload stiffness 5.09e6, 7.37e6, 9.86e6 N/m at F = 300, 1200, 4800 N\n"
                            "// (F^0.238, x1.94; linear: F^0.018, x1.05).",
