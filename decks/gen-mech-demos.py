@@ -96,6 +96,9 @@ MEASURED = {
     "oedo-pulses": "plate settlement after the 8th pulse 0.001 mm (at most 0.027 mm at a rest): elastic.",
     "oedo-pulses-brkg": "the first pulse crushes all 27 stones (35 splits, 62 fines, 3.57 kg); the plate\n"
                         "// settles 90.8 mm onto the floor (0.001 mm without BRKG).",
+    "oedo-pulses-brkg20": "over seeds 20100-20109, mean settlement after the 8th pulse (from cycle 55,000)\n"
+                          "// 2.15 mm against 0.90 mm without BRKG; stones broke in 2 of the 10 samples (seed\n"
+                          "// 20101: 2 fines, 18.8 mm against 6.2 mm; 20102: one split, halves kept, no change).",
     "oedo-pulses-dt06": "plate settlement after the 8th pulse 0.000 mm: elastic.",
     "oedo-pulses-brkg-halves": "all 27 stones crushed within 0.036 s of the first pulse (93 splits, 120\n"
                                "// fines); the plate settles 90.8 mm onto the floor (0.000 mm without BRKG).",
@@ -124,12 +127,18 @@ W0 = 0.01
 # step (a 31 mm fragment's mass is 0.36 of rho*BSIZMN^3; sqrt(0.36) = 0.6).
 HALVES = (0, 1.0e6, 0.05, 3, 0.031)
 
-def pulses(with_brkg, halves=False):
+# BRKG variant "strong": sigma0 20 MPa, the order of the crushing loads of 40-50 mm ballast
+# stones (tens of kN) over d^2; m and dmin as BRKG.
+STRONG = (0, 2.0e7, 0.05, 3, 0.044)
+
+def pulses(with_brkg, halves=False, strong=False):
     f0, amp, hz, rest, n = 600.0, 9000.0, 5.0, 0.1, 8
     name = "oedo-pulses-brkg" if with_brkg else "oedo-pulses"
     if halves:
         name += "-halves" if with_brkg else "-dt06"
-    brkg = HALVES if halves else BRKG
+    if strong:
+        name += "20"
+    brkg = HALVES if halves else (STRONG if strong else BRKG)
     dt = DT_01 * (0.6 if halves else 1.0)
     head = f"""// {name}: breakage raising settlement under repeated load (docs/mechanisms.md
 // "Demonstrations"). A mini-oedometer: 27 stones (45-55 mm) in a frictionless 0.21 x 0.21 m box
@@ -143,6 +152,10 @@ def pulses(with_brkg, halves=False):
                  "// 31 mm, so the halves of most stones are kept. %s\n"
                  % ("BRKG from the first pulse on; without it: decks/oedo-pulses-dt06.deck." if with_brkg
                     else "The same deck with BRKG: decks/oedo-pulses-brkg-halves.deck."))
+    elif strong:
+        head += ("// BRKG from the first pulse on with sigma0 20 MPa (decks/oedo-pulses-brkg.deck: 1 MPa);\n"
+                 "// history.csv: broken_mass, fines_mass, breaks. Without it: decks/oedo-pulses.deck.\n"
+                 "// One sample says little: run seeds 20100-20109 (--seed) of both decks.\n")
     elif with_brkg:
         head += ("// BRKG from the first pulse on (the same record as decks/shearbox-quick-brkg.deck);\n"
                  "// history.csv: broken_mass, fines_mass, breaks. Without it: decks/oedo-pulses.deck.\n")
@@ -246,6 +259,8 @@ def main():
     for b in (False, True):
         pulses(b)
         pulses(b, halves=True)
+        if b:
+            pulses(b, strong=True)
         stiffness(b)
         tie(b)
 
