@@ -6,7 +6,9 @@
 
 use super::fit::Axis;
 use crate::commands::registry::{self, ParseOptions};
-use crate::commands::{amat::Amat, chng::Chng, init::Init};
+use crate::commands::{
+    amat::Amat, brkg::Brkg, chng::Chng, hrtz::Hrtz, init::Init, plst::Plst, wear::Wear,
+};
 use crate::deck::{Severity, SourceFile, Span, fmt_real};
 use anyhow::{anyhow, bail};
 
@@ -181,6 +183,39 @@ impl Candidate {
                     edits.push((ks.1, fmt_real(scaled(ks.0, values[0], facts.kn_ref))));
                 }
             }
+            _ if parsed
+                .mechanisms
+                .iter()
+                .any(|m| Some(m.0) == self.command()) =>
+            {
+                // The deck has the mechanism already: its own records are re-fitted, each of
+                // the fitted fields scaled as the first record's goes to the value (as friction
+                // scales the contact tables); a second command would be read after the first.
+                // Record fields (after the material numbers): HRTZ radius; WEAR tanphi_r w0;
+                // PLST k_ratio; BRKG sigma0 d0 m dmin.
+                let fields: Vec<(usize, f64)> = match self {
+                    Candidate::Wear => vec![(1, values[0]), (0, values[1])],
+                    _ => vec![(0, values[0])],
+                };
+                let records: Vec<&Vec<Val>> = parsed
+                    .mechanisms
+                    .iter()
+                    .filter(|m| Some(m.0) == self.command())
+                    .flat_map(|m| m.1.iter())
+                    .collect();
+                for (field, value) in fields {
+                    let reference = records.first().and_then(|r| r.get(field)).map(|v| v.0);
+                    for r in &records {
+                        if let Some(&(old, span)) = r.get(field) {
+                            let new = match reference {
+                                Some(rf) if rf != 0.0 => scaled(old, value, rf),
+                                _ => value,
+                            };
+                            edits.push((span, fmt_real(new)));
+                        }
+                    }
+                }
+            }
             _ => {
                 let cmd = self.command().unwrap_or_default();
                 let n = facts.nmat;
@@ -252,6 +287,9 @@ type Val = (f64, Span);
 struct Parsed {
     /// Every contact-table entry (kn, ks, tanφ) of INIT, AMAT and CHNG CONTACTPROP.
     tables: Vec<(Val, Val, Val)>,
+    /// The records of mechanism commands the deck already has: (command keyword, each
+    /// record's values after its material numbers).
+    mechanisms: Vec<(&'static str, Vec<Vec<Val>>)>,
     /// Where a command inserted after the first INIT goes (the start of the next command's
     /// line, or the end of the text).
     after_init: usize,
@@ -268,10 +306,27 @@ impl Parsed {
             bail!("{name}: the deck does not parse: {}", d.message);
         }
         let mut tables = Vec::new();
+        let mut mechanisms: Vec<(&'static str, Vec<Vec<Val>>)> = Vec::new();
+        let vals = |v: &[crate::deck::Spanned<f64>]| -> Vec<Val> {
+            v.iter().map(|x| (x.value, x.span)).collect()
+        };
         let mut first: Option<(usize, usize)> = None;
         let mut facts = None;
         for (si, st) in listing.stages.iter().enumerate() {
             for (ci, node) in st.commands.iter().enumerate() {
+                if let Some(h) = node.get::<Hrtz>() {
+                    let r = h.records.iter().map(|r| vals(&r.values)).collect();
+                    mechanisms.push(("HRTZ", r));
+                } else if let Some(w) = node.get::<Wear>() {
+                    let r = w.records.iter().map(|r| vals(&r.values)).collect();
+                    mechanisms.push(("WEAR", r));
+                } else if let Some(p) = node.get::<Plst>() {
+                    let r = p.records.iter().map(|r| vals(&r.values)).collect();
+                    mechanisms.push(("PLST", r));
+                } else if let Some(b) = node.get::<Brkg>() {
+                    let r = b.records.iter().map(|r| vals(&r.values)).collect();
+                    mechanisms.push(("BRKG", r));
+                }
                 if let Some(init) = node.get::<Init>() {
                     for c in &init.contacts {
                         tables.push((
@@ -340,6 +395,7 @@ impl Parsed {
         }
         Ok(Parsed {
             tables,
+            mechanisms,
             after_init,
             job_count: (job.value, job.span),
             facts,
@@ -404,5 +460,24 @@ mod tests {
             let n = if c == Candidate::Breakage { 2 } else { 3 };
             assert!(t.contains(&format!("{cmd}\n{n}\n")), "{t}");
         }
+    }
+
+    #[test]
+    fn a_mechanism_the_deck_has_is_refitted_in_its_own_records() {
+        let deck = DECK.replacen("\n3\nINIT\n", "\n5\nINIT\n", 1).replacen(
+            "ZVEL\n",
+            "HRTZ\n2\n0 0 0.02\n0 1 0.04\nBRKG\n1\n1 2e6 0.05 5 0.04\nZVEL\n",
+            1,
+        );
+        let f = deck_facts("d", &deck).unwrap();
+        let t = Candidate::Hertz.edit("d", &deck, &f, &[0.01]).unwrap();
+        assert!(t.starts_with("// two materials\n5\nINIT\n"), "{t}");
+        assert_eq!(t.matches("HRTZ").count(), 1, "{t}");
+        assert!(t.contains("HRTZ\n2\n0 0 0.01\n0 1 0.02\n"), "{t}");
+        let t = Candidate::Breakage.edit("d", &deck, &f, &[3e6]).unwrap();
+        assert!(t.contains("BRKG\n1\n1 3000000 0.05 5 0.04\n"), "{t}");
+        // WEAR is not in the deck: inserted as usual.
+        let t = Candidate::Wear.edit("d", &deck, &f, &[2.0, 0.3]).unwrap();
+        assert!(t.starts_with("// two materials\n6\nINIT\n") && t.contains("WEAR\n3\n"));
     }
 }

@@ -647,7 +647,10 @@ mod tests {
         let b = largest_box(&[7], 3, &|i: &[usize]| i[0] < 5);
         assert_eq!(b, Some((vec![0], vec![4])));
         // Fewer than three good points in a row: none.
-        assert_eq!(largest_box(&[5], 3, &|i: &[usize]| i[0].is_multiple_of(2)), None);
+        assert_eq!(
+            largest_box(&[5], 3, &|i: &[usize]| i[0].is_multiple_of(2)),
+            None
+        );
         // 2-D 6 × 4: a failed corner (5, 3) leaves the 5 × 4 box or the 6 × 3 box; 5 × 4 = 20
         // points beat 6 × 3 = 18.
         let b = largest_box(&[6, 4], 3, &|i: &[usize]| !(i[0] == 5 && i[1] == 3));
