@@ -242,3 +242,87 @@ fn track_writes_ttci_profile_and_pulse_table() {
             .starts_with("0.250000000,120000.000000")
     );
 }
+
+/// A run folder holding only a `shear.csv` (this build's layout, or the older one without units
+/// when `old`): shearing at σ, rising to τ at 3 mm and dropping 10% after it when `peaked`, the
+/// plate rising 1 mm over the travel.
+fn shear_folder(dir: &Path, name: &str, sigma: f64, tau: f64, peaked: bool, old: bool) -> String {
+    let d = dir.join(name);
+    std::fs::create_dir_all(&d).unwrap();
+    let mut t = if old {
+        String::from("cycle,time,shear_displacement,shear_stress,normal_stress\n")
+    } else {
+        String::from(
+            "cycle,time_s,phase,shear_displacement_m,shear_stress_pa,normal_stress_pa,ring_uplift_pa,\
+             normal_stress_total_pa,largest_contact_share,shear_stress_total_pa,vertical_displacement_m\n",
+        )
+    };
+    let pts = [
+        (0.0, 0.0),
+        (0.001, 0.5 * tau),
+        (0.003, tau),
+        (0.004, if peaked { 0.9 * tau } else { tau }),
+    ];
+    for (k, (x, s)) in pts.iter().enumerate() {
+        let phase = if *x > 0.0 { "shearing" } else { "consolidating" };
+        let z = *x / 4.0;
+        t += &if old {
+            format!("{k},{k},{x},{s},{sigma}\n")
+        } else {
+            format!("{k},{k},{phase},{x},{s},{sigma},0,{sigma},,{s},{z}\n")
+        };
+    }
+    std::fs::write(d.join("shear.csv"), t).unwrap();
+    d.to_str().unwrap().to_string()
+}
+
+/// Issue 18 point 14: `stats envelope RUN...` reads each run folder's shear.csv (both layouts):
+/// τ = 10 kPa + σ tan 40° through three runs; the run without a peak is used at its maximum
+/// with a note saying so.
+#[test]
+fn stats_envelope_takes_run_folders() {
+    let dir = tempfile::tempdir().unwrap();
+    let tau = |s: f64| 10e3 + s * 40f64.to_radians().tan();
+    let a = shear_folder(dir.path(), "a", 100e3, tau(100e3), true, false);
+    let b = shear_folder(dir.path(), "b", 200e3, tau(200e3), false, false);
+    let c = shear_folder(dir.path(), "c", 300e3, tau(300e3), true, true);
+    let (rc, m, err) = run(&["stats", "envelope", &a, &b, &c]);
+    assert_eq!(rc, 0, "{err}");
+    assert_eq!(m["units"], "kPa");
+    assert_eq!(num(&m, "n"), 3.0);
+    assert!((num(&m, "phi_deg") - 40.0).abs() < 1e-3, "{m:?}");
+    assert!((num(&m, "cohesion") - 10.0).abs() < 1e-3, "{m:?}");
+    assert!(
+        err.contains("b/shear.csv: no peak within the travel of 4.00 mm"),
+        "{err}"
+    );
+    // A folder without shear.csv is named.
+    let (rc, _, err) = run(&["stats", "envelope", dir.path().to_str().unwrap()]);
+    assert_ne!(rc, 0);
+    assert!(err.contains("shear.csv: cannot read"), "{err}");
+}
+
+/// Issue 18 point 14: `bloks3d plot OUT` of a shear run draws stress and dilation against the
+/// shear displacement (and skips the text column `phase` in its per-column charts).
+#[test]
+fn plot_draws_shear_stress_and_dilation() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = shear_folder(dir.path(), "run", 100e3, 80e3, true, false);
+    let (rc, _, err) = run(&["plot", &out, "--no-blocks"]);
+    assert_eq!(rc, 0, "{err}");
+    for f in [
+        "shear_stress.png",
+        "shear_stress.svg",
+        "shear_dilation.png",
+        "shear_dilation.svg",
+        "shear_shear_stress_pa.png",
+    ] {
+        assert!(Path::new(&out).join("plots").join(f).is_file(), "{f}");
+    }
+    let svg = std::fs::read_to_string(Path::new(&out).join("plots/shear_dilation.svg")).unwrap();
+    assert!(
+        svg.contains("shear displacement (mm)") && svg.contains("dilation (mm)"),
+        "axis labels with units"
+    );
+    assert!(!Path::new(&out).join("plots/shear_phase.png").exists());
+}

@@ -45,42 +45,15 @@ fn spawn(deck: &Path, out: &Path) -> Child {
         .expect("start bloks3d")
 }
 
-/// Reads OUT/shear.csv.
+/// Reads OUT/shear.csv (issue 18 point 14: units in the column names, a phase column).
 fn read_shear(out: &Path) -> Vec<ShearRow> {
-    let text = std::fs::read_to_string(out.join("shear.csv")).expect("shear.csv");
-    let mut lines = text.lines();
-    let head: Vec<&str> = lines.next().unwrap().split(',').collect();
-    assert_eq!(
-        head,
-        [
-            "cycle",
-            "time",
-            "shear_displacement",
-            "shear_stress",
-            "normal_stress",
-            "ring_uplift",
-            "normal_stress_total",
-            "largest_contact_share",
-            "shear_stress_total"
-        ]
-    );
-    lines
-        .map(|l| {
-            let f: Vec<&str> = l.split(',').collect();
-            let v: Vec<f64> = f[..7].iter().map(|x| x.parse().unwrap()).collect();
-            ShearRow {
-                cycle: v[0] as u64,
-                time: v[1],
-                displacement: v[2],
-                shear_stress: v[3],
-                normal_stress: v[4],
-                ring_uplift: v[5],
-                normal_stress_total: v[6],
-                largest_contact_share: f[7].parse().ok(),
-                shear_stress_total: f[8].parse().unwrap(),
-            }
-        })
-        .collect()
+    let path = out.join("shear.csv");
+    let text = std::fs::read_to_string(&path).expect("shear.csv");
+    let head: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    let want: Vec<&str> = bloks3d::io::shear::COLUMNS.iter().map(|c| c.0).collect();
+    assert_eq!(head, want);
+    assert!(head.contains(&"shear_stress_pa") && head.contains(&"phase"));
+    bloks3d::io::shear::read_shear_csv(&path).expect("shear.csv reads")
 }
 
 fn runs() -> &'static Runs {
@@ -120,9 +93,16 @@ fn runs() -> &'static Runs {
     })
 }
 
-/// The rows while the lower box moves (after the loading stage: shear displacement > 0).
+/// The rows while the lower box moves (after the loading stage: phase `shearing`, shear
+/// displacement > 0).
 fn shearing(r: &Run) -> impl Iterator<Item = &ShearRow> {
-    r.rows.iter().filter(|x| x.displacement > 0.0)
+    r.rows.iter().filter(|x| {
+        assert_eq!(
+            x.phase == bloks3d::io::shear::Phase::Shearing,
+            x.displacement > 0.0
+        );
+        x.phase == bloks3d::io::shear::Phase::Shearing
+    })
 }
 
 fn peak(r: &Run) -> f64 {

@@ -5,6 +5,7 @@
 //! A response is written `name` or `name(key=value, ...)` (positional values fill the keys in
 //! the order listed by [`KINDS`]). Values are in the units of the run's files: Pa, m, J, s.
 
+use crate::io::shear::{Peak, Phase, ShearRow, peak, read_shear_csv};
 use std::fmt;
 use std::path::{Path, PathBuf};
 
@@ -14,22 +15,27 @@ pub const KINDS: &[(&str, &str, &str)] = &[
     (
         "peak_shear_stress",
         "",
-        "largest shear.csv shear_stress while shearing (shear_displacement > 0), Pa",
+        "shear.csv shear_stress_pa at the peak while shearing (the maximum, followed by a 2% drop); without a peak within the travel the maximum (peak_found is then 0), Pa",
     ),
     (
         "peak_shear_displacement",
         "",
-        "shear_displacement at that peak, m",
+        "shear_displacement_m at that peak (or maximum), m",
+    ),
+    (
+        "peak_found",
+        "",
+        "1 when the largest shear stress while shearing is followed by a 2% drop (a peak), 0 when not",
     ),
     (
         "shear_stress_at",
         "mm",
-        "shear_stress at a shear displacement in mm (linear between rows), Pa",
+        "shear_stress_pa at a shear displacement in mm (linear between rows), Pa",
     ),
     (
         "normal_stress_mean",
         "",
-        "mean shear.csv normal_stress while shearing, Pa",
+        "mean shear.csv normal_stress_pa while shearing, Pa",
     ),
     (
         "settlement",
@@ -76,10 +82,12 @@ pub enum SettleAt {
 /// A parsed response.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Response {
-    /// Peak shear stress while shearing.
+    /// Peak shear stress while shearing (the maximum when there is no peak).
     PeakShearStress,
-    /// Shear displacement at the peak.
+    /// Shear displacement at the peak (or the maximum).
     PeakShearDisplacement,
+    /// 1 when the maximum is a peak (followed by a drop), else 0.
+    PeakFound,
     /// Shear stress at a shear displacement (mm).
     ShearStressAt {
         /// Shear displacement (mm).
@@ -240,6 +248,7 @@ impl Response {
         Ok(match name {
             "peak_shear_stress" => Response::PeakShearStress,
             "peak_shear_displacement" => Response::PeakShearDisplacement,
+            "peak_found" => Response::PeakFound,
             "shear_stress_at" => Response::ShearStressAt {
                 mm: req(num("mm")?),
             },
@@ -319,21 +328,19 @@ impl Response {
     /// The response of the run folder `run`.
     pub fn extract(&self, run: &Path) -> Result<f64, ResponseError> {
         match self {
-            Response::PeakShearStress => Ok(peak_shear(run)?.1),
-            Response::PeakShearDisplacement => Ok(peak_shear(run)?.0),
+            Response::PeakShearStress => Ok(peak_shear(run)?.point().1),
+            Response::PeakShearDisplacement => Ok(peak_shear(run)?.point().0),
+            Response::PeakFound => Ok(if peak_shear(run)?.is_peak() { 1.0 } else { 0.0 }),
             Response::ShearStressAt { mm } => shear_stress_at(run, *mm),
             Response::NormalStressMean => {
-                let t = Table::read(&run.join("shear.csv"))?;
-                let (d, n) = (t.col("shear_displacement")?, t.col("normal_stress")?);
-                let v: Vec<f64> = (0..t.rows.len())
-                    .filter(|&r| t.num(r, d).is_ok_and(|x| x > 0.0))
-                    .map(|r| t.num(r, n))
-                    .collect::<Result<_, _>>()?;
+                let (path, rows) = shear_rows(run)?;
+                let v: Vec<f64> = rows
+                    .iter()
+                    .filter(|r| r.phase == Phase::Shearing)
+                    .map(|r| r.normal_stress)
+                    .collect();
                 if v.is_empty() {
-                    return err(format!(
-                        "{}: no row while shearing (shear_displacement > 0)",
-                        t.path.display()
-                    ));
+                    return err(no_shearing(&path));
                 }
                 Ok(v.iter().sum::<f64>() / v.len() as f64)
             }
@@ -416,33 +423,33 @@ impl Table {
     }
 }
 
-/// (displacement, stress) at the peak shear stress while shearing.
-fn peak_shear(run: &Path) -> Result<(f64, f64), ResponseError> {
-    let t = Table::read(&run.join("shear.csv"))?;
-    let (d, s) = (t.col("shear_displacement")?, t.col("shear_stress")?);
-    let mut best: Option<(f64, f64)> = None;
-    for r in 0..t.rows.len() {
-        let x = t.num(r, d)?;
-        let y = t.num(r, s)?;
-        if x > 0.0 && best.is_none_or(|b| y > b.1) {
-            best = Some((x, y));
-        }
-    }
-    best.ok_or_else(|| {
-        ResponseError(format!(
-            "{}: no row while shearing (shear_displacement > 0)",
-            t.path.display()
-        ))
-    })
+/// The rows of `RUN/shear.csv` (this build's column names or the older ones).
+fn shear_rows(run: &Path) -> Result<(PathBuf, Vec<ShearRow>), ResponseError> {
+    let path = run.join("shear.csv");
+    let rows = read_shear_csv(&path).map_err(ResponseError)?;
+    Ok((path, rows))
+}
+
+fn no_shearing(path: &Path) -> String {
+    format!(
+        "{}: no row while shearing (phase `shearing`: a shear displacement > 0)",
+        path.display()
+    )
+}
+
+/// The peak while shearing (or the maximum when the curve has no peak within the travel).
+fn peak_shear(run: &Path) -> Result<Peak, ResponseError> {
+    let (path, rows) = shear_rows(run)?;
+    peak(&rows).ok_or_else(|| ResponseError(no_shearing(&path)))
 }
 
 fn shear_stress_at(run: &Path, mm: f64) -> Result<f64, ResponseError> {
-    let t = Table::read(&run.join("shear.csv"))?;
-    let (d, s) = (t.col("shear_displacement")?, t.col("shear_stress")?);
+    let (path, rows) = shear_rows(run)?;
     let target = mm * 1e-3;
-    let pts: Vec<(f64, f64)> = (0..t.rows.len())
-        .map(|r| Ok((t.num(r, d)?, t.num(r, s)?)))
-        .collect::<Result<_, ResponseError>>()?;
+    let pts: Vec<(f64, f64)> = rows
+        .iter()
+        .map(|r| (r.displacement, r.shear_stress))
+        .collect();
     for w in pts.windows(2) {
         let ((x0, y0), (x1, y1)) = (w[0], w[1]);
         if x1 > x0 && x0 <= target && target <= x1 {
@@ -452,7 +459,7 @@ fn shear_stress_at(run: &Path, mm: f64) -> Result<f64, ResponseError> {
     let max = pts.iter().map(|p| p.0).fold(f64::NEG_INFINITY, f64::max);
     err(format!(
         "shear_stress_at: {}: the shear displacement never reaches {mm} mm (largest {} mm)",
-        t.path.display(),
+        path.display(),
         max * 1e3
     ))
 }

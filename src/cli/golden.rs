@@ -6,7 +6,7 @@
 //! bands of `golden/<deck>/tolerances.csv` and summary figures of `summaries.csv`).
 
 use crate::commands::Dialect;
-use crate::commands::session::{Progress, RunSettings};
+use crate::commands::session::RunSettings;
 use crate::interp::{self, RunControl};
 use crate::io::golden::{self, Mode, Physics, Verdict};
 use std::path::{Path, PathBuf};
@@ -31,6 +31,9 @@ pub struct Args {
     /// The folder the decks are looked up in by name.
     #[arg(long, default_value = "decks")]
     pub decks_dir: PathBuf,
+    /// Neither a progress bar nor progress lines.
+    #[arg(long)]
+    pub quiet: bool,
 }
 
 fn deck_name(p: &Path) -> String {
@@ -55,27 +58,61 @@ pub fn run(args: Args) -> anyhow::Result<i32> {
             .map(|n| args.decks_dir.join(format!("{n}.deck")))
             .collect();
     }
-    // A bare name (`golden drop-quick`) is `decks/drop-quick.deck`.
+    // A bare name (`golden drop-quick`, or `drop-quick.deck`) is `decks/drop-quick.deck`.
     for d in &mut decks {
-        let by_name = args.decks_dir.join(format!("{}.deck", d.display()));
-        if !d.is_file() && d.extension().is_none() && by_name.is_file() {
+        if d.is_file() {
+            continue;
+        }
+        let stem = if d.extension().is_some_and(|e| e == "deck") {
+            d.with_extension("")
+        } else {
+            d.clone()
+        };
+        let by_name = args.decks_dir.join(format!("{}.deck", stem.display()));
+        if by_name.is_file() {
             *d = by_name;
+        } else {
+            eprintln!(
+                "error: no deck {} (looked for {} and {}); nothing was run",
+                d.display(),
+                d.display(),
+                by_name.display()
+            );
+            return Ok(1);
         }
     }
-    let mut all_ok = true;
+    // Every deck has its golden folder (or --bless makes one) before anything runs.
+    let mut missing = Vec::new();
     for deck in &decks {
+        let gdir = args.golden_dir.join(deck_name(deck));
+        if !gdir.is_dir() && !args.bless {
+            missing.push(format!(
+                "{}: no golden folder {}",
+                deck.display(),
+                gdir.display()
+            ));
+        }
+    }
+    if !missing.is_empty() {
+        eprintln!(
+            "error: {}: nothing to compare with, nothing was run (check a run by hand, then \
+             bless it with `bloks3d golden --bless DECK`)",
+            missing.join("; ")
+        );
+        return Ok(1);
+    }
+    let mut all_ok = true;
+    for (k, deck) in decks.iter().enumerate() {
         let name = deck_name(deck);
         let gdir = args.golden_dir.join(&name);
-        if !gdir.is_dir() {
+        if !args.quiet {
             eprintln!(
-                "{name}: no golden folder {}: nothing to compare with (bless one with --bless \
-                 after checking the run by hand)",
+                "golden {}/{}: {name}: running {} against {}",
+                k + 1,
+                decks.len(),
+                deck.display(),
                 gdir.display()
             );
-            if !args.bless {
-                all_ok = false;
-                continue;
-            }
         }
         let out =
             std::env::temp_dir().join(format!("bloks3d-golden-{}-{name}", std::process::id()));
@@ -90,7 +127,7 @@ pub fn run(args: Args) -> anyhow::Result<i32> {
         settings.track = directives.track;
         let ctl = RunControl {
             dialect: Dialect::Auto,
-            progress: Progress::Quiet,
+            progress: super::run::progress(args.quiet),
             stop_after_cycles: None,
         };
         if let Err(e) = interp::run_deck(settings, &ctl) {

@@ -20,11 +20,18 @@ pub fn run(args: Args) -> anyhow::Result<i32> {
             println!("format_version: {v}");
             println!("bloks3d_version: {}", h.bloks3d_version);
             println!("deck: {}", h.deck_path);
+            if !h.deck_abs_path.is_empty() {
+                println!("deck_absolute: {}", h.deck_abs_path);
+            }
+            if !h.run_dir.is_empty() {
+                println!("run_dir: {}", h.run_dir);
+            }
             println!("deck_hash: {}", h.deck_hash);
+            // Numbered from 1, as `check`, the run log and the progress lines number them.
             println!(
                 "position: stage {} command {} cycle {}{}",
-                h.position.stage,
-                h.position.command,
+                h.position.stage + 1,
+                h.position.command + 1,
                 h.position.cycle_in_runn,
                 if h.position.command_done {
                     " (command done)"

@@ -71,6 +71,9 @@ pub fn run(args: Args) -> anyhow::Result<i32> {
         written += plot_csv(csv, &dir, &args.x, size)
             .with_context(|| format!("plotting {}", csv.display()))?;
     }
+    if args.out.join("shear.csv").is_file() {
+        written += shear_charts(&args.out, &dir, size)?;
+    }
     if !args.no_blocks {
         let source = match &args.snapshot {
             Some(p) => Some(p.clone()),
@@ -107,10 +110,12 @@ fn draw_err<E: std::fmt::Debug>(e: E) -> anyhow::Error {
     anyhow!("drawing failed: {e:?}")
 }
 
-/// A parsed history CSV.
+/// A parsed history CSV: numbers (NaN for an empty cell, and in a text column such as
+/// `shear.csv`'s `phase`, which is not charted).
 struct Table {
     header: Vec<String>,
     rows: Vec<Vec<f64>>,
+    text: Vec<bool>,
 }
 
 fn read_table(path: &Path) -> anyhow::Result<Table> {
@@ -120,13 +125,27 @@ fn read_table(path: &Path) -> anyhow::Result<Table> {
         .with_context(|| format!("opening {}", path.display()))?;
     let header: Vec<String> = rd.headers()?.iter().map(|s| s.trim().to_string()).collect();
     let mut rows = Vec::new();
+    // A column whose first cell is a word (not a number) is text.
+    let mut text: Vec<Option<bool>> = vec![None; header.len()];
     for (k, rec) in rd.records().enumerate() {
         let rec = rec.with_context(|| format!("{}: row {}", path.display(), k + 2))?;
         let row = rec
             .iter()
             .enumerate()
             .map(|(c, t)| {
-                t.trim().parse::<f64>().map_err(|_| {
+                let t = t.trim();
+                if t.is_empty() {
+                    return Ok(f64::NAN);
+                }
+                let parsed = t.parse::<f64>();
+                let is_text = match text.get_mut(c) {
+                    Some(slot) => *slot.get_or_insert(parsed.is_err()),
+                    None => false,
+                };
+                if is_text {
+                    return Ok(f64::NAN);
+                }
+                parsed.map_err(|_| {
                     anyhow!(
                         "{}: line {}, column {} ({}): expected a number, found `{t}`",
                         path.display(),
@@ -139,7 +158,8 @@ fn read_table(path: &Path) -> anyhow::Result<Table> {
             .collect::<anyhow::Result<Vec<f64>>>()?;
         rows.push(row);
     }
-    Ok(Table { header, rows })
+    let text = text.into_iter().map(|t| t.unwrap_or(false)).collect();
+    Ok(Table { header, rows, text })
 }
 
 /// Plots every column of one CSV; returns the number of images written.
@@ -153,8 +173,12 @@ fn plot_csv(path: &Path, dir: &Path, xname: &str, size: (u32, u32)) -> anyhow::R
         .map_or("history".into(), |s| s.to_string_lossy().into_owned());
     let xc = t.header.iter().position(|h| h == xname).unwrap_or(0);
     let idc = t.header.iter().position(|h| h == "master" || h == "block");
-    let skip =
-        |c: usize| c == xc || Some(c) == idc || t.header[c] == "cycle" || t.header[c] == "time";
+    let skip = |c: usize| {
+        c == xc
+            || Some(c) == idc
+            || t.text[c]
+            || ["cycle", "time", "time_s"].contains(&t.header[c].as_str())
+    };
     let mut n = 0;
     for c in (0..t.header.len()).filter(|&c| !skip(c)) {
         // Series: one per id in long format, else one.
@@ -162,6 +186,9 @@ fn plot_csv(path: &Path, dir: &Path, xname: &str, size: (u32, u32)) -> anyhow::R
         for r in &t.rows {
             let label = idc.map_or(String::new(), |i| format!("{} {}", t.header[i], r[i]));
             let pt = (r[xc], r[c]);
+            if !(pt.0.is_finite() && pt.1.is_finite()) {
+                continue;
+            }
             match series.iter_mut().find(|(l, _)| *l == label) {
                 Some((_, v)) => v.push(pt),
                 None => series.push((label, vec![pt])),
@@ -181,6 +208,81 @@ fn plot_csv(path: &Path, dir: &Path, xname: &str, size: (u32, u32)) -> anyhow::R
             }
             n += 1;
         }
+    }
+    Ok(n)
+}
+
+/// The direct shear charts of a run folder with `shear.csv`: `plots/shear_stress.{png,svg}`
+/// (shear stress, the plate's and the total normal stress, kPa, against shear displacement, mm)
+/// and `plots/shear_dilation.{png,svg}` (the plate's rise since the start of shearing, mm: the
+/// sample's dilation, positive when it swells). Returns the number of images.
+pub fn shear_charts(out: &Path, dir: &Path, size: (u32, u32)) -> anyhow::Result<usize> {
+    use crate::io::shear::{Phase, read_shear_csv};
+    let rows = read_shear_csv(&out.join("shear.csv")).map_err(anyhow::Error::msg)?;
+    let mm_kpa = |f: fn(&crate::io::shear::ShearRow) -> f64| -> Vec<(f64, f64)> {
+        rows.iter()
+            .map(|r| (r.displacement * 1e3, f(r) / 1e3))
+            .collect()
+    };
+    let stress = vec![
+        ("shear stress".to_string(), mm_kpa(|r| r.shear_stress)),
+        ("normal stress (plate)".to_string(), mm_kpa(|r| r.normal_stress)),
+        (
+            "normal stress (plate + ring uplift)".to_string(),
+            mm_kpa(|r| r.normal_stress_total),
+        ),
+    ];
+    // Dilation: the vertical displacement from the last row before shearing.
+    let start = rows
+        .iter()
+        .position(|r| r.phase == Phase::Shearing)
+        .map_or(0, |i| i.saturating_sub(1));
+    let z0 = rows.get(start).and_then(|r| r.vertical_displacement);
+    let dilation: Vec<(f64, f64)> = match z0 {
+        Some(z0) => rows[start..]
+            .iter()
+            .filter_map(|r| Some((r.displacement * 1e3, (r.vertical_displacement? - z0) * 1e3)))
+            .collect(),
+        None => Vec::new(),
+    };
+    let charts: [(&str, &str, &str, Vec<(String, Vec<(f64, f64)>)>); 2] = [
+        (
+            "shear_stress",
+            "direct shear: stress against shear displacement",
+            "stress (kPa)",
+            stress,
+        ),
+        (
+            "shear_dilation",
+            "direct shear: dilation (plate rise since shearing began)",
+            "dilation (mm)",
+            vec![("dilation".to_string(), dilation)],
+        ),
+    ];
+    let mut n = 0;
+    for (stem, title, ylabel, series) in &charts {
+        if series.iter().all(|(_, v)| v.is_empty()) {
+            eprintln!(
+                "note: {}: no rows{}: no {stem} chart",
+                out.join("shear.csv").display(),
+                if *stem == "shear_dilation" {
+                    " with a vertical displacement (an older shear.csv)"
+                } else {
+                    ""
+                }
+            );
+            continue;
+        }
+        let xlabel = "shear displacement (mm)";
+        let png = dir.join(format!("{stem}.png"));
+        let root = BitMapBackend::new(&png, size).into_drawing_area();
+        chart(&root, title, xlabel, ylabel, series)?;
+        root.present().map_err(draw_err)?;
+        let svg = dir.join(format!("{stem}.svg"));
+        let root = SVGBackend::new(&svg, size).into_drawing_area();
+        chart(&root, title, xlabel, ylabel, series)?;
+        root.present().map_err(draw_err)?;
+        n += 2;
     }
     Ok(n)
 }

@@ -60,5 +60,5 @@ pub fn run(args: Args) -> anyhow::Result<i32> {
         args.out.as_deref(),
         &ctl,
     );
-    super::run::finish(&args.restart, &out, &held, result, true, false, &[])
+    super::run::finish(&args.restart, &out, &held, result, args.quiet)
 }

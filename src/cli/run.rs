@@ -6,6 +6,8 @@ use crate::commands::Dialect;
 use crate::commands::session::{DEFAULT_SEED, Progress, RunSettings};
 pub use crate::interp::directives::{DeckDirectives, deck_directives, default_library};
 use crate::interp::{self, RunControl};
+pub use crate::io::shear::{PEAK_DROP, Peak};
+use crate::io::shear::{self, Phase, ShearRow};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
@@ -163,27 +165,18 @@ pub fn run(args: Args) -> anyhow::Result<i32> {
         eprintln!("warning: cannot handle SIGINT/SIGTERM: {e}");
     }
     let result = interp::run_deck(settings, &ctl);
-    finish(
-        &args.deck,
-        &out,
-        &held,
-        result,
-        args.quiet,
-        shear.is_some(),
-        &track,
-    )
+    finish(&args.deck, &out, &held, result, args.quiet)
 }
 
-/// Reports the end of a run or resume: the summary, the state hash, the shear plot; an error
-/// also into `OUT/run.log`; an interrupted run says how to resume (exit 130 or 143).
+/// Reports the end of a run or resume: the summary, the state hash, the shear summary and
+/// plot (the run's `--shear`, from the restart on a resume); an error also into `OUT/run.log`;
+/// an interrupted run says how to resume (exit 130 or 143).
 pub fn finish(
     deck: &Path,
     out: &Path,
     held: &preflight::Held,
     result: Result<interp::Finished, interp::InterpError>,
     quiet: bool,
-    shear: bool,
-    track: &[usize],
 ) -> anyhow::Result<i32> {
     match result {
         Ok(f) => {
@@ -197,12 +190,14 @@ pub fn finish(
                 );
             }
             println!("state_hash: {}", f.state_hash);
-            if let Some(p) = preflight::tracked_rows_problem(out, track) {
+            if let Some(p) = preflight::tracked_rows_problem(out, &f.track) {
                 held.log_fatal(&p);
                 eprintln!("error: {p}");
                 return Ok(1);
             }
-            if shear && let Err(e) = shear_plot(out) {
+            if f.shear.is_some()
+                && let Err(e) = shear_plot(out)
+            {
                 held.log_fatal(&e.to_string());
                 eprintln!("error: {e}");
                 return Ok(1);
@@ -240,127 +235,129 @@ pub fn finish(
     }
 }
 
-/// Plots OUT/shear.csv as OUT/shear.png (shear stress against shear displacement, kPa and mm)
-/// and prints the peak shear stress.
+/// Plots OUT/shear.csv as OUT/shear.png (shear and normal stress against shear displacement,
+/// kPa and mm) and prints the end summary: the peak (a maximum followed by a drop of
+/// [`PEAK_DROP`]) or that there is none within the travel, and what tells whether it is the
+/// sample's strength ([`shear_report`]).
 pub fn shear_plot(out: &Path) -> anyhow::Result<()> {
-    let text = std::fs::read_to_string(out.join("shear.csv"))?;
-    let mut pts = Vec::new();
-    let mut normal = Vec::new();
-    // The issue-15 columns, when the file has them: (mm, uplift kPa, total normal kPa, share,
-    // total shear kPa).
-    let mut extra: Vec<(f64, f64, f64, Option<f64>, f64)> = Vec::new();
-    let mut cycles = Vec::new();
-    for l in text.lines().skip(1) {
-        let f: Vec<&str> = l.split(',').collect();
-        let c: Vec<f64> = f.iter().take(7).filter_map(|v| v.parse().ok()).collect();
-        if c.len() >= 5 {
-            pts.push((c[2] * 1e3, c[3] / 1e3));
-            normal.push((c[2] * 1e3, c[4] / 1e3));
-            cycles.push(c[0] as u64);
-        }
-        if let (true, Some(total)) = (c.len() == 7, f.get(8).and_then(|v| v.parse::<f64>().ok())) {
-            extra.push((
-                c[2] * 1e3,
-                c[5] / 1e3,
-                c[6] / 1e3,
-                f.get(7).and_then(|v| v.parse().ok()),
-                total / 1e3,
-            ));
-        }
-    }
-    shear_report(out, &pts, &normal, &extra, &cycles);
-    // The peak while shearing (rows with a shear displacement), not the impact of the plate.
-    let shearing: Vec<(f64, f64)> = pts.iter().copied().filter(|p| p.0 > 0.0).collect();
-    match shear_peak(&shearing) {
-        None => anyhow::bail!(
+    let path = out.join("shear.csv");
+    let rows = shear::read_shear_csv(&path).map_err(anyhow::Error::msg)?;
+    let Some(peak) = shear::peak(&rows) else {
+        anyhow::bail!(
             "{}: no row with a shear displacement: did the LOWER master of --shear move?",
-            out.join("shear.csv").display()
-        ),
-        Some(Peak::At { mm, kpa }) => {
-            println!("peak_shear_stress_kpa: {kpa:.1}");
-            println!("peak_shear_displacement_mm: {mm:.2}");
+            path.display()
+        );
+    };
+    match peak {
+        Peak::At {
+            displacement,
+            stress,
+        } => {
+            println!("peak_shear_stress_kpa: {:.1}", stress / 1e3);
+            println!("peak_shear_displacement_mm: {:.2}", displacement * 1e3);
         }
-        Some(Peak::NoneWithin { travel_mm, max_kpa }) => println!(
-            "peak_shear_stress_kpa: none (no peak within the travel of {travel_mm:.2} mm; the \
-             largest shear stress, {max_kpa:.1} kPa, is not followed by a drop of {}%)",
+        Peak::NoneWithin {
+            travel,
+            displacement,
+            max,
+        } => println!(
+            "peak_shear_stress_kpa: none (no peak within the travel of {:.2} mm; the largest \
+             shear stress, {:.1} kPa at {:.2} mm, is not followed by a drop of {}%)",
+            travel * 1e3,
+            max / 1e3,
+            displacement * 1e3,
             PEAK_DROP * 100.0
         ),
     }
+    shear_report(out, &rows, &peak);
+    let mm_kpa = |f: fn(&ShearRow) -> f64| -> Vec<(f64, f64)> {
+        rows.iter()
+            .map(|r| (r.displacement * 1e3, f(r) / 1e3))
+            .collect()
+    };
     super::plot::line_chart_png(
         &out.join("shear.png"),
         "direct shear: stress against shear displacement",
         "shear displacement (mm)",
         "stress (kPa)",
         &[
-            ("shear stress".to_string(), pts),
-            ("normal stress".to_string(), normal),
+            ("shear stress".to_string(), mm_kpa(|r| r.shear_stress)),
+            ("normal stress".to_string(), mm_kpa(|r| r.normal_stress)),
         ],
     )
 }
 
-/// Prints what tells whether the peak is the sample's strength (docs/shearbox.md): at the
-/// largest shear stress while shearing, the plate's and the total normal stress, the ring
-/// uplift, τ/σ for both, the largest single contact's share; the largest share over the
-/// shearing rows above half that stress; and, from `history.csv`, the unbalanced-force ratio and kinetic energy at the
-/// last print row before shearing starts.
-fn shear_report(
-    out: &Path,
-    pts: &[(f64, f64)],
-    normal: &[(f64, f64)],
-    extra: &[(f64, f64, f64, Option<f64>, f64)],
-    cycles: &[u64],
-) {
-    let Some(i) = pts
+/// Prints what tells whether the peak is the sample's strength (docs/shearbox.md): at the peak
+/// (`..._at_peak`; at the largest shear stress, `..._at_max`, when there is no peak), the
+/// plate's and the total normal stress, the ring uplift, τ/σ for both, the largest single
+/// contact's share; the largest share over the shearing rows above half that stress; the
+/// dilation over the travel; and, from `history.csv`, the unbalanced-force ratio and kinetic
+/// energy at the last print row before shearing starts.
+fn shear_report(out: &Path, rows: &[ShearRow], peak: &Peak) {
+    let at = if peak.is_peak() { "peak" } else { "max" };
+    let (d, tau) = peak.point();
+    let shearing: Vec<&ShearRow> = rows.iter().filter(|r| r.phase == Phase::Shearing).collect();
+    let Some(r) = shearing
         .iter()
-        .enumerate()
-        .filter(|(_, p)| p.0 > 0.0)
-        .max_by(|a, b| a.1.1.total_cmp(&b.1.1))
-        .map(|(i, _)| i)
+        .find(|r| r.displacement == d && r.shear_stress == tau)
     else {
         return;
     };
-    let (tau, sigma) = (pts[i].1, normal[i].1);
-    if sigma > 0.0 {
-        println!("tau_over_sigma_at_peak: {:.3}", tau / sigma);
+    if r.normal_stress > 0.0 {
+        println!("tau_over_sigma_at_{at}: {:.3}", tau / r.normal_stress);
     }
-    if let Some(&(_, uplift, total, share, _)) = extra.get(i) {
-        println!("ring_uplift_at_peak_kpa: {uplift:.1}");
-        println!("normal_stress_total_at_peak_kpa: {total:.1}");
-        if total > 0.0 {
-            println!("tau_over_sigma_total_at_peak: {:.3}", tau / total);
-        }
-        if let Some(s) = share {
-            println!("largest_contact_share_at_peak: {s:.3}");
-        }
-        // Over the shearing rows that carry at least half the largest shear stress (the share
-        // of a small force says little).
-        let worst = extra
-            .iter()
-            .zip(pts)
-            .filter(|(e, p)| e.0 > 0.0 && p.1 >= 0.5 * tau)
-            .filter_map(|(e, _)| e.3)
-            .fold(0.0f64, f64::max);
-        println!("largest_contact_share_max_above_half_peak: {worst:.3}");
-        // The upper half's whole horizontal reaction (ring + plate), its own peak.
-        let peak_total = extra
-            .iter()
-            .filter(|e| e.0 > 0.0)
-            .map(|e| (e.4, e.2))
-            .max_by(|a, b| a.0.total_cmp(&b.0));
-        if let Some((t, n)) = peak_total {
-            println!("peak_shear_stress_total_kpa: {t:.1}");
-            if n > 0.0 {
-                println!("tau_total_over_sigma_total_at_its_peak: {:.3}", t / n);
-            }
+    println!("ring_uplift_at_{at}_kpa: {:.1}", r.ring_uplift / 1e3);
+    println!(
+        "normal_stress_total_at_{at}_kpa: {:.1}",
+        r.normal_stress_total / 1e3
+    );
+    if r.normal_stress_total > 0.0 {
+        println!(
+            "tau_over_sigma_total_at_{at}: {:.3}",
+            tau / r.normal_stress_total
+        );
+    }
+    if let Some(s) = r.largest_contact_share {
+        println!("largest_contact_share_at_{at}: {s:.3}");
+    }
+    // Over the shearing rows that carry at least half the largest shear stress (the share of a
+    // small force says little).
+    let worst = shearing
+        .iter()
+        .filter(|x| x.shear_stress >= 0.5 * tau)
+        .filter_map(|x| x.largest_contact_share)
+        .fold(0.0f64, f64::max);
+    println!("largest_contact_share_max_above_half_{at}: {worst:.3}");
+    // The upper half's whole horizontal reaction (ring + plate), its own maximum.
+    if let Some(t) = shearing
+        .iter()
+        .max_by(|a, b| a.shear_stress_total.total_cmp(&b.shear_stress_total))
+    {
+        println!(
+            "peak_shear_stress_total_kpa: {:.1}",
+            t.shear_stress_total / 1e3
+        );
+        if t.normal_stress_total > 0.0 {
+            println!(
+                "tau_total_over_sigma_total_at_its_peak: {:.3}",
+                t.shear_stress_total / t.normal_stress_total
+            );
         }
     }
     // The last print row before the first shearing row.
-    let Some(first) = pts.iter().position(|p| p.0 > 0.0) else {
+    let Some(first) = rows.iter().position(|r| r.phase == Phase::Shearing) else {
         return;
     };
-    let Some(&start) = first.checked_sub(1).and_then(|k| cycles.get(k)) else {
+    let Some(start) = first.checked_sub(1).map(|k| &rows[k]) else {
         return;
     };
+    if let (Some(z0), Some(z1)) = (
+        start.vertical_displacement,
+        rows.last().and_then(|r| r.vertical_displacement),
+    ) {
+        println!("dilation_over_the_travel_mm: {:.2}", (z1 - z0) * 1e3);
+    }
+    let start = start.cycle;
     let Ok(h) = std::fs::read_to_string(out.join("history.csv")) else {
         return;
     };
@@ -386,66 +383,28 @@ fn shear_report(
     }
 }
 
-/// The drop after the maximum that makes it a peak (a fraction of the maximum).
-pub const PEAK_DROP: f64 = 0.02;
-
-/// The peak of a shear curve.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Peak {
-    /// The maximum, followed by a drop of at least [`PEAK_DROP`] of it.
-    At {
-        /// Shear displacement (mm).
-        mm: f64,
-        /// Shear stress (kPa).
-        kpa: f64,
-    },
-    /// The stress never drops that much after its maximum within the travel.
-    NoneWithin {
-        /// The travel (mm).
-        travel_mm: f64,
-        /// The largest stress (kPa).
-        max_kpa: f64,
-    },
-}
-
-/// The peak of `(displacement mm, stress kPa)` rows in order of displacement; `None` without
-/// rows.
-pub fn shear_peak(rows: &[(f64, f64)]) -> Option<Peak> {
-    let (i, &(mm, kpa)) = rows
-        .iter()
-        .enumerate()
-        .max_by(|a, b| a.1.1.total_cmp(&b.1.1).then(b.0.cmp(&a.0)))?;
-    let drop = rows[i..].iter().any(|r| r.1 <= kpa - PEAK_DROP * kpa.abs());
-    Some(if drop {
-        Peak::At { mm, kpa }
-    } else {
-        Peak::NoneWithin {
-            travel_mm: rows.last().map_or(0.0, |r| r.0),
-            max_kpa: kpa,
-        }
-    })
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
 
     #[test]
     fn a_peak_is_a_maximum_followed_by_a_drop() {
+        use crate::io::shear::shear_peak;
         let rising = [(1.0, 100.0), (2.0, 150.0), (3.0, 180.0)];
         assert_eq!(
             shear_peak(&rising),
             Some(Peak::NoneWithin {
-                travel_mm: 3.0,
-                max_kpa: 180.0
+                travel: 3.0,
+                displacement: 3.0,
+                max: 180.0
             })
         );
         let peaked = [(1.0, 100.0), (2.0, 200.0), (3.0, 170.0)];
         assert_eq!(
             shear_peak(&peaked),
             Some(Peak::At {
-                mm: 2.0,
-                kpa: 200.0
+                displacement: 2.0,
+                stress: 200.0
             })
         );
         assert_eq!(shear_peak(&[]), None);

@@ -38,15 +38,24 @@ pub enum Cmd {
 /// `stats envelope`.
 #[derive(clap::Args)]
 pub struct EnvelopeArgs {
+    /// Run folders of direct shear runs: each one's peak from its `shear.csv` (the maximum,
+    /// with a note, where the curve has no peak) against its mean normal stress while
+    /// shearing, in kPa.
+    #[arg(conflicts_with = "csv", required_unless_present = "csv")]
+    pub runs: Vec<PathBuf>,
     /// CSV with normal and peak shear stress.
     #[arg(long)]
-    pub csv: PathBuf,
+    pub csv: Option<PathBuf>,
     /// Normal stress column (name or 1-based index).
     #[arg(long, default_value = "1")]
     pub normal: String,
     /// Shear stress column (name or 1-based index).
     #[arg(long, default_value = "2")]
     pub shear: String,
+    /// With run folders: the normal stress of the plate (`plate`) or plate plus ring uplift
+    /// (`total`, docs/shearbox.md).
+    #[arg(long, default_value = "plate", value_parser = ["plate", "total"])]
+    pub sigma: String,
     /// Plot (PNG, or SVG by extension).
     #[arg(long)]
     pub plot: Option<PathBuf>,
@@ -291,10 +300,73 @@ fn draw(chart: &Chart, path: &Path) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// (σ, τ) in kPa of each run folder: the mean normal stress while shearing and the peak shear
+/// stress (the maximum, with a note on stderr, when the curve has no peak).
+fn envelope_points(runs: &[PathBuf], total: bool) -> anyhow::Result<(Vec<f64>, Vec<f64>)> {
+    use crate::io::shear::{Phase, peak, read_shear_csv};
+    let (mut x, mut y) = (Vec::new(), Vec::new());
+    for run in runs {
+        if !run.is_dir() {
+            bail!(
+                "{}: expected a run folder (holding shear.csv), found no such directory",
+                run.display()
+            );
+        }
+        let path = run.join("shear.csv");
+        let rows = read_shear_csv(&path).map_err(anyhow::Error::msg)?;
+        let shearing: Vec<f64> = rows
+            .iter()
+            .filter(|r| r.phase == Phase::Shearing)
+            .map(|r| {
+                if total {
+                    r.normal_stress_total
+                } else {
+                    r.normal_stress
+                }
+            })
+            .collect();
+        let Some(p) = peak(&rows) else {
+            bail!(
+                "{}: no row while shearing (phase `shearing`): not a direct shear run?",
+                path.display()
+            );
+        };
+        let sigma = shearing.iter().sum::<f64>() / shearing.len() as f64 / 1e3;
+        let (d, tau) = p.point();
+        let tau = tau / 1e3;
+        let what = if p.is_peak() {
+            "peak"
+        } else {
+            eprintln!(
+                "note: {}: no peak within the travel of {:.2} mm; its largest shear stress is used",
+                path.display(),
+                rows.last().map_or(0.0, |r| r.displacement) * 1e3
+            );
+            "max"
+        };
+        println!(
+            "run: {} sigma_kpa {sigma:.3} tau_kpa {tau:.3} ({what} at {:.2} mm)",
+            run.display(),
+            d * 1e3
+        );
+        x.push(sigma);
+        y.push(tau);
+    }
+    Ok((x, y))
+}
+
 fn run_envelope(a: EnvelopeArgs) -> anyhow::Result<i32> {
-    let t = Table::read(&a.csv)?;
-    let x = t.numbers(&a.normal)?;
-    let y = t.numbers(&a.shear)?;
+    let (x, y) = match &a.csv {
+        Some(csv) => {
+            let t = Table::read(csv)?;
+            (t.numbers(&a.normal)?, t.numbers(&a.shear)?)
+        }
+        None => {
+            let p = envelope_points(&a.runs, a.sigma == "total")?;
+            println!("units: kPa");
+            p
+        }
+    };
     let with = envelope::fit(&x, &y, true)?;
     let without = envelope::fit(&x, &y, false)?;
     println!("n: {}", x.len());
@@ -311,8 +383,16 @@ fn run_envelope(a: EnvelopeArgs) -> anyhow::Result<i32> {
         let line = |c: f64, s: f64| vec![(0.0, c), (xmax, c + s * xmax)];
         let chart = Chart {
             title: "Mohr–Coulomb envelope".into(),
-            x_label: "normal stress".into(),
-            y_label: "shear stress".into(),
+            x_label: if a.csv.is_some() {
+                "normal stress".into()
+            } else {
+                "normal stress (kPa)".into()
+            },
+            y_label: if a.csv.is_some() {
+                "shear stress".into()
+            } else {
+                "shear stress (kPa)".into()
+            },
             series: vec![
                 Series {
                     name: "data".into(),

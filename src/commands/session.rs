@@ -436,6 +436,10 @@ impl Session {
             planes,
             contacts,
             state_hash: hash,
+            deck_abs_path: std::path::absolute(&self.state.settings.deck_path)
+                .map_or_else(|_| String::new(), |p| p.display().to_string()),
+            run_dir: std::env::current_dir()
+                .map_or_else(|_| String::new(), |p| p.display().to_string()),
         }
     }
 

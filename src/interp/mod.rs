@@ -71,6 +71,10 @@ pub struct Finished {
     pub cycles: u64,
     /// Live blocks at the end.
     pub blocks: usize,
+    /// The shear box of the run (`--shear`), for the end summary of a run or a resume.
+    pub shear: Option<crate::io::shear::ShearBox>,
+    /// The tracked blocks of the run (`--track`).
+    pub track: Vec<usize>,
 }
 
 /// Reads, parses and validates a deck; refuses an invalid one.
@@ -144,12 +148,7 @@ pub fn resume(
     let (header, payload): (_, RestartPayload) =
         restart::read(restart_path).map_err(|e| InterpError::Setup(e.to_string()))?;
     let (world, mut state) = payload.into_continuation();
-    if let Some(d) = deck {
-        state.settings.deck_path = d.to_path_buf();
-    }
-    if let Some(o) = out {
-        state.settings.out = o.to_path_buf();
-    }
+    locate(restart_path, &header, &mut state.settings, deck, out)?;
     let listing = load_deck(&state.settings.deck_path, ctl.dialect, false)?;
     let hash = crate::commands::session::deck_hash(&listing.source.text);
     restart::check_deck(restart_path, &header, &hash)
@@ -183,6 +182,71 @@ pub fn resume(
         ));
     }
     drive(&listing, &mut s, pos, true)
+}
+
+/// Where a resume finds the deck, the run folder and the library: `deck` and `out` when given.
+/// Else the run folder is the restart's folder (restarts are written into it), and the deck and
+/// the library are the recorded paths; a relative one not found here is taken from the run's
+/// working folder (a version-5 restart records it), and the deck at last from its recorded
+/// absolute path. A deck found nowhere is an error that says to pass `--deck`.
+fn locate(
+    restart_path: &Path,
+    header: &restart::RestartHeader,
+    settings: &mut crate::commands::session::RunSettings,
+    deck: Option<&Path>,
+    out: Option<&Path>,
+) -> Result<(), InterpError> {
+    let base = (!header.run_dir.is_empty()).then(|| PathBuf::from(&header.run_dir));
+    let rebase = |p: &mut PathBuf| {
+        if let Some(b) = &base
+            && p.is_relative()
+            && !p.exists()
+            && b.join(&*p).exists()
+        {
+            *p = b.join(&*p);
+        }
+    };
+    rebase(&mut settings.library);
+    match out {
+        Some(o) => settings.out = o.to_path_buf(),
+        None => {
+            let here = deck_dir(restart_path);
+            let same = |a: &Path| match (a.canonicalize(), here.canonicalize()) {
+                (Ok(a), Ok(b)) => a == b,
+                _ => false,
+            };
+            if !same(&settings.out) {
+                settings.out = here;
+            }
+        }
+    }
+    match deck {
+        Some(d) => settings.deck_path = d.to_path_buf(),
+        None => {
+            rebase(&mut settings.deck_path);
+            let abs = Path::new(&header.deck_abs_path);
+            if !settings.deck_path.is_file() && !header.deck_abs_path.is_empty() && abs.is_file()
+            {
+                settings.deck_path = abs.to_path_buf();
+            }
+            if !settings.deck_path.is_file() {
+                return Err(InterpError::Setup(format!(
+                    "{}: the deck this restart was written from, {}{}, is not found from {}: \
+                     pass --deck DECK (the same deck text)",
+                    restart_path.display(),
+                    header.deck_path,
+                    if header.deck_abs_path.is_empty() {
+                        String::new()
+                    } else {
+                        format!(" ({})", header.deck_abs_path)
+                    },
+                    std::env::current_dir()
+                        .map_or_else(|_| "here".to_string(), |c| c.display().to_string())
+                )));
+            }
+        }
+    }
+    Ok(())
 }
 
 fn deck_dir(p: &Path) -> PathBuf {
@@ -271,5 +335,7 @@ fn drive(
             .map_or_else(String::new, |w| w.state_hash_hex()),
         cycles: s.state.out_cycle,
         blocks: s.world.as_ref().map_or(0, |w| w.block_count()),
+        shear: s.state.settings.shear,
+        track: s.state.settings.track.clone(),
     })
 }

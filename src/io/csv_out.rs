@@ -80,6 +80,8 @@ pub enum Value {
     Real(f64),
     /// No value (an empty field).
     Empty,
+    /// A fixed word (no comma or quote), e.g. the `phase` of `shear.csv`.
+    Word(&'static str),
 }
 
 impl From<f64> for Value {
@@ -270,6 +272,7 @@ impl CsvHistory {
                 Value::Int(i) => line.push_str(&i.to_string()),
                 Value::Real(x) => line.push_str(&fmt_real(*x)),
                 Value::Empty => {}
+                Value::Word(w) => line.push_str(w),
             }
         }
         line.push('\n');

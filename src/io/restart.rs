@@ -40,9 +40,14 @@ pub const MAGIC: &[u8; 8] = b"BLOKS3DR";
 /// Version 4 (issue 16, BRKG) appends breakage: the per-material Weibull table and its seed,
 /// each stone's drawn strength, which blocks are fragments, and the break and fines counts
 /// (docs/mechanisms.md). A version-1, 2 or 3 payload is read with no breakage.
-pub const FORMAT_VERSION: u32 = 4;
+///
+/// Version 5 (issue 18) appends to the header the deck's absolute path and the run's working
+/// folder ([`RestartHeader::deck_abs_path`], [`RestartHeader::run_dir`]), so that a resume
+/// from another folder finds the deck, the run folder and the library; the payload is the
+/// version-4 one. An older header reads with both empty.
+pub const FORMAT_VERSION: u32 = 5;
 /// The restart format versions this build reads.
-pub const READS_VERSIONS: [u32; 4] = [1, 2, 3, 4];
+pub const READS_VERSIONS: [u32; 5] = [1, 2, 3, 4, 5];
 
 thread_local! {
     static DECODING: std::cell::Cell<u32> = const { std::cell::Cell::new(FORMAT_VERSION) };
@@ -107,6 +112,67 @@ pub struct RestartHeader {
     pub contacts: usize,
     /// Hash of the full physical state (hex).
     pub state_hash: String,
+    /// The deck's absolute path when the restart was written (version 5; empty before).
+    pub deck_abs_path: String,
+    /// The working folder (absolute) of the run: relative paths of its settings (deck, run
+    /// folder, library) are relative to it (version 5; empty before).
+    pub run_dir: String,
+}
+
+/// The header of versions 1 to 4: [`RestartHeader`] without its version-5 fields.
+#[derive(Deserialize)]
+struct HeaderV4 {
+    bloks3d_version: String,
+    deck_path: String,
+    deck_hash: String,
+    position: DeckPosition,
+    total_cycles: u64,
+    time: f64,
+    blocks: usize,
+    masters: usize,
+    planes: usize,
+    contacts: usize,
+    state_hash: String,
+}
+
+impl From<HeaderV4> for RestartHeader {
+    fn from(h: HeaderV4) -> RestartHeader {
+        RestartHeader {
+            bloks3d_version: h.bloks3d_version,
+            deck_path: h.deck_path,
+            deck_hash: h.deck_hash,
+            position: h.position,
+            total_cycles: h.total_cycles,
+            time: h.time,
+            blocks: h.blocks,
+            masters: h.masters,
+            planes: h.planes,
+            contacts: h.contacts,
+            state_hash: h.state_hash,
+            deck_abs_path: String::new(),
+            run_dir: String::new(),
+        }
+    }
+}
+
+/// Decodes header bytes of format `version`.
+fn decode_header_bytes(
+    bytes: &[u8],
+    version: u32,
+) -> Result<RestartHeader, bincode::error::DecodeError> {
+    let (h, used) = if version >= 5 {
+        bincode::serde::decode_from_slice::<RestartHeader, _>(bytes, config())?
+    } else {
+        let (h, used) = bincode::serde::decode_from_slice::<HeaderV4, _>(bytes, config())?;
+        (h.into(), used)
+    };
+    if used != bytes.len() {
+        return Err(bincode::error::DecodeError::OtherString(format!(
+            "{used} of {} header bytes decoded",
+            bytes.len()
+        )));
+    }
+    Ok(h)
 }
 
 /// Why a restart could not be read or written.
@@ -371,8 +437,7 @@ fn decode_header<'a>(
     let version = r.u32("format version")?;
     let hlen = r.u32("header length")? as u64;
     let hbytes = checked(&mut r, hlen, "header")?;
-    let header: Result<(RestartHeader, usize), _> =
-        bincode::serde::decode_from_slice(hbytes, config());
+    let header = decode_header_bytes(hbytes, version.min(FORMAT_VERSION));
     if !READS_VERSIONS.contains(&version) {
         return Err(RestartError::WrongVersion {
             path: path.to_path_buf(),
@@ -384,11 +449,11 @@ fn decode_header<'a>(
                 .collect::<Vec<_>>()
                 .join(", "),
             writer: header
-                .map(|(h, _)| h.bloks3d_version)
+                .map(|h| h.bloks3d_version)
                 .unwrap_or_else(|_| "unknown".into()),
         });
     }
-    let (header, _) = header.map_err(|e| RestartError::Decode {
+    let header = header.map_err(|e| RestartError::Decode {
         path: path.to_path_buf(),
         what: "header",
         detail: e.to_string(),

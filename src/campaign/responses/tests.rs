@@ -44,6 +44,31 @@ fn peak_shear_stress_and_its_displacement_skip_the_plate_impact() {
     assert_eq!(get("peak_shear_displacement", d.path()), Ok(0.002));
 }
 
+/// This build's shear.csv (units in the names, a phase column) of a curve that keeps rising:
+/// no peak within the travel.
+const SHEAR_RISING: &str = "cycle,time_s,phase,shear_displacement_m,shear_stress_pa,normal_stress_pa
+100,0.1,consolidating,0,900000,150000
+200,0.2,shearing,0.001,100000,156000
+300,0.3,shearing,0.002,250000,160000
+400,0.3,shearing,0.004,252000,158000
+";
+
+/// Issue 18 point 14: a peak is a maximum followed by a drop. On a rising curve
+/// `peak_shear_stress` is still the largest shear stress (so discrepancy fits keep a number),
+/// and `peak_found` says it is not a peak; the renamed columns and the old ones read alike.
+#[test]
+fn peak_found_tells_a_peak_from_a_maximum_at_the_end_of_the_travel() {
+    let d = folder(&[("shear.csv", SHEAR_RISING)]);
+    assert_eq!(get("peak_shear_stress", d.path()), Ok(252000.0));
+    assert_eq!(get("peak_shear_displacement", d.path()), Ok(0.004));
+    assert_eq!(get("peak_found", d.path()), Ok(0.0));
+    assert_eq!(get("normal_stress_mean", d.path()), Ok(158000.0));
+    assert_eq!(get("shear_stress_at(mm=3)", d.path()), Ok(251000.0));
+    // The older file (no units, no phase): 250 kPa at 2 mm, then a drop of 20%: a peak.
+    let old = folder(&[("shear.csv", SHEAR)]);
+    assert_eq!(get("peak_found", old.path()), Ok(1.0));
+}
+
 #[test]
 fn shear_stress_at_interpolates_in_mm() {
     let d = folder(&[("shear.csv", SHEAR)]);
