@@ -148,8 +148,8 @@ fn format_version_1_restart_loads() {
     let p = root().join("tests/data/restart-v1/dropq_0");
     let (h, payload): (_, bloks3d::commands::session::RestartPayload) =
         restart::read(&p).expect("version-1 restart loads");
-    // This build writes version 4 and still reads version 1.
-    assert_eq!(restart::FORMAT_VERSION, 4);
+    // This build writes version 5 and still reads version 1.
+    assert_eq!(restart::FORMAT_VERSION, 5);
     assert!(restart::READS_VERSIONS.contains(&1));
     let w = payload.world.expect("a world");
     assert_eq!(h.blocks, w.block_count());
@@ -250,6 +250,100 @@ fn pressed_cube_deck() -> String {
     )
 }
 
+/// The pressed cube of [`pressed_cube_deck`] dragged 2 mm along x by its master's BC, read as
+/// a shear box (`--shear 0:0:0.01`: the cube is the moving box and its own x reaction the
+/// shear force).
+fn dragged_cube_deck() -> String {
+    pressed_cube_deck().replacen("1 0 0 1 0 0 0 0\n", "1 0 0 1 0 0 0.002 0.05\n", 1)
+}
+
+/// The lines `run` and `resume` print at the end (stdout: state hash and shear summary).
+fn summary(stdout: &str) -> Vec<&str> {
+    stdout.lines().filter(|l| l.contains(": ")).collect()
+}
+
+/// Issue 18 point 15: a run started in one folder (relative deck and run folder) resumes from
+/// another one without `--deck` or `--out` (a version-5 restart records the deck's absolute
+/// path and the run's folder): the same final state, the same end summary as the run (peak or
+/// no peak, the shear figures) and the shear plot redrawn.
+#[test]
+fn resume_from_another_folder_prints_the_run_summary_and_redraws_the_plot() {
+    let tmp = tempfile::tempdir().unwrap();
+    let work = tmp.path().join("work");
+    std::fs::create_dir_all(&work).unwrap();
+    std::fs::write(work.join("dragged.deck"), dragged_cube_deck()).unwrap();
+    let lib = root().join("libraries/cube.lib");
+    let bloks3d = |dir: &Path, args: &[&str]| {
+        let o = Command::new(BIN)
+            .args(args)
+            .current_dir(dir)
+            .output()
+            .unwrap();
+        (
+            o.status.code(),
+            String::from_utf8_lossy(&o.stdout).into_owned(),
+            String::from_utf8_lossy(&o.stderr).into_owned(),
+        )
+    };
+    let (code, straight, err) = bloks3d(
+        &work,
+        &[
+            "run",
+            "dragged.deck",
+            "--out",
+            "run",
+            "--library",
+            lib.to_str().unwrap(),
+            "--shear",
+            "0:0:0.01",
+            "--quiet",
+            "--no-vtk",
+        ],
+    );
+    assert_eq!(code, Some(0), "{err}");
+    assert!(straight.contains("peak_shear_stress_kpa: "), "{straight}");
+    let run = work.join("run");
+    let shear = std::fs::read_to_string(run.join("shear.csv")).unwrap();
+    std::fs::remove_file(run.join("shear.png")).unwrap();
+    let (code, resumed, err) = bloks3d(tmp.path(), &["resume", "work/run/dragged_400"]);
+    assert_eq!(code, Some(0), "{err}");
+    assert_eq!(summary(&resumed), summary(&straight), "{resumed}");
+    assert!(err.contains("done:"), "the run's end line: {err}");
+    assert!(run.join("shear.png").is_file(), "shear.png redrawn");
+    assert_eq!(std::fs::read_to_string(run.join("shear.csv")).unwrap(), shear);
+    assert!(!tmp.path().join("run").exists(), "nothing written beside the new folder");
+    // inspect numbers the stage from 1, as check and the run log do, and shows the paths.
+    let (code, out, _) = bloks3d(tmp.path(), &["inspect", "work/run/dragged_400"]);
+    assert_eq!(code, Some(0));
+    assert!(out.contains("position: stage 1 command 5 cycle 400"), "{out}");
+    assert!(out.contains(&format!("run_dir: {}", work.canonicalize().unwrap().display())), "{out}");
+    let log = std::fs::read_to_string(run.join("run.log")).unwrap();
+    assert!(log.contains("at stage 1 command 5 cycle 400"), "{log}");
+}
+
+/// Issue 18 point 15: `golden NAME` is `decks/NAME.deck`, shows what it runs, and refuses a deck
+/// that has no golden folder before running anything; an unknown name is an error.
+#[test]
+fn golden_refuses_a_deck_without_a_golden_folder() {
+    let (code, out, err) = run_cmd(&["golden", "mech-wear"]);
+    assert_eq!(code, 1, "{out}");
+    assert!(
+        err.contains("decks/mech-wear.deck: no golden folder golden/mech-wear")
+            && err.contains("nothing was run"),
+        "{err}"
+    );
+    let (code, _, err) = run_cmd(&["golden", "no-such-deck"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("decks/no-such-deck.deck"), "{err}");
+    let (code, out, err) = run_cmd(&["golden", "drop-quick"]);
+    assert_eq!(code, 0, "{out}{err}");
+    assert!(
+        err.contains("golden 1/1: drop-quick: running decks/drop-quick.deck"),
+        "{err}"
+    );
+    assert!(err.contains("stage 1: "), "progress lines: {err}");
+}
+
 /// Issue 4 point 3 with issue 5's exactness: the print-interval means of masters.csv
 /// (`fx_mean..`) restart at every restart written, so resuming from the restart at cycle 400
 /// (inside the 301–600 print interval) writes the same rows as the uninterrupted run, and the
@@ -305,7 +399,8 @@ fn resume_inside_a_print_interval_writes_the_same_force_means() {
     );
 }
 
-/// The frozen restart of this format version (`tests/data/restart-v4/frozen_40`: two cubes on a
+/// The frozen restart of this format version (`tests/data/restart-v5/frozen_40`, the
+/// version-4 payload under a version-5 header: two cubes on a
 /// floor inside a RUNN, with pending AFDM and AHFDM requests, live contacts, the model
 /// extensions on (PLST and WEAR state on the cube–floor contacts) and breakable stones (BRKG;
 /// the stones' strengths drawn, the break still to come). Decoding it and encoding it again must
@@ -316,7 +411,7 @@ fn resume_inside_a_print_interval_writes_the_same_force_means() {
 #[test]
 fn frozen_restart_encodes_back_byte_for_byte() {
     use bloks3d::commands::session::RestartPayload;
-    let p = root().join("tests/data/restart-v4/frozen_40");
+    let p = root().join("tests/data/restart-v5/frozen_40");
     let bytes = std::fs::read(&p).expect("fixture");
     assert_eq!(
         restart::file_version(&p).expect("version"),
@@ -335,11 +430,46 @@ fn frozen_restart_encodes_back_byte_for_byte() {
     assert!(w.break_state().strength.iter().any(|s| s.is_some()));
     assert_eq!(w.break_state().breaks, 0);
     assert_eq!(h.state_hash, w.state_hash_hex());
+    assert!(h.deck_abs_path.ends_with("frozen.deck") && !h.run_dir.is_empty());
     let again = restart::encode(&p, &h, &payload).expect("encode");
     assert!(
         again == bytes,
         "the restart payload encoding changed: raise restart::FORMAT_VERSION, keep reading the \
          old version, and freeze a new fixture"
+    );
+}
+
+/// Issue 18 point 15: the frozen restart of format version 4 (before the header recorded the
+/// deck's absolute path and the run's folder) still reads, with those empty and the same
+/// payload as the version-5 fixture; resumed without `--deck` from a folder where its recorded
+/// deck is not, it says to pass `--deck`.
+#[test]
+fn format_version_4_restart_reads_without_the_recorded_folders() {
+    use bloks3d::commands::session::RestartPayload;
+    let p = root().join("tests/data/restart-v4/frozen_40");
+    assert_eq!(restart::file_version(&p).expect("version"), 4);
+    assert!(restart::READS_VERSIONS.contains(&4));
+    let (h, payload): (_, RestartPayload) = restart::read(&p).expect("version 4 reads");
+    assert!(h.deck_abs_path.is_empty() && h.run_dir.is_empty());
+    let (h5, payload5): (_, RestartPayload) =
+        restart::read(&root().join("tests/data/restart-v5/frozen_40")).expect("v5");
+    assert_eq!(h5.state_hash, h.state_hash);
+    assert_eq!(
+        restart::encode(&p, &h5, &payload).unwrap(),
+        restart::encode(&p, &h5, &payload5).unwrap()
+    );
+    let tmp = tempfile::tempdir().unwrap();
+    std::fs::copy(&p, tmp.path().join("frozen_40")).unwrap();
+    let o = Command::new(BIN)
+        .args(["resume", "frozen_40", "--quiet"])
+        .current_dir(tmp.path())
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("frozen.deck") && err.contains("pass --deck DECK"),
+        "{err}"
     );
 }
 
