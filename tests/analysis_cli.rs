@@ -264,7 +264,11 @@ fn shear_folder(dir: &Path, name: &str, sigma: f64, tau: f64, peaked: bool, old:
         (0.004, if peaked { 0.9 * tau } else { tau }),
     ];
     for (k, (x, s)) in pts.iter().enumerate() {
-        let phase = if *x > 0.0 { "shearing" } else { "consolidating" };
+        let phase = if *x > 0.0 {
+            "shearing"
+        } else {
+            "consolidating"
+        };
         let z = *x / 4.0;
         t += &if old {
             format!("{k},{k},{x},{s},{sigma}\n")

@@ -3,8 +3,9 @@
 //! meshio), the original's files read by the appendix C readers' logic (unit tests in
 //! `io::legacy`), the CSV histories, the run log, and `bloks3d plot` images.
 //!
-//! The meshio check needs `python3 -m pip install meshio==5.3.5`. Without python3 or meshio it
-//! is skipped with a message, except under CI (`CI` set), where it fails.
+//! The reader checks need Python 3 with `python3 -m pip install meshio==5.3.5 vtk==9.5.2`.
+//! Without python3 or a package, each is skipped with a `*** SKIPPED ... ***` line on stderr that
+//! names the package and its install command, except under CI (`CI` set), where it fails.
 
 use bloks3d::geom::Vec3;
 use bloks3d::io::legacy::LegacyOptions;
@@ -168,19 +169,47 @@ for part in ["blocks", "contacts", "masters", "planes"]:
     check(os.path.join(out, "vtk", part + ".pvd"))
 "#;
 
-fn python_with_meshio() -> Result<(), String> {
-    let ok = Command::new("python3")
-        .args(["-c", "import meshio"])
+/// Whether `python3` can import `module`; else why not, naming the package and the command that
+/// installs it (`pin`, the version CI installs).
+fn python_module(module: &str, pin: &str) -> Result<(), String> {
+    let install = format!("install it with `python3 -m pip install {pin}`");
+    let o = Command::new("python3")
+        .args(["-c", &format!("import {module}")])
         .output()
-        .map_err(|e| format!("python3 not runnable: {e}"))?;
-    if ok.status.success() {
+        .map_err(|e| {
+            format!("python3 is not runnable ({e}); {install} after installing Python 3")
+        })?;
+    if o.status.success() {
         Ok(())
     } else {
+        let err = String::from_utf8_lossy(&o.stderr);
         Err(format!(
-            "python3 cannot import meshio ({}); install with `python3 -m pip install meshio==5.3.5`",
-            String::from_utf8_lossy(&ok.stderr).trim()
+            "python3 cannot import {module} ({}); {install}",
+            err.trim().lines().last().unwrap_or("")
         ))
     }
+}
+
+/// A reader check that cannot run: fails under CI (`CI` set), else says so on the process's
+/// stderr, past the test harness's capture, so that the skip shows in `cargo test`'s output.
+fn skip_loudly(check: &str, why: &str) {
+    if std::env::var_os("CI").is_some() {
+        panic!("CI must run {check}: {why}");
+    }
+    use std::io::Write as _;
+    let _ = writeln!(std::io::stderr(), "\n*** SKIPPED {check}: {why} ***\n");
+}
+
+/// Issue 18 point 12: a missing Python package makes a loud skip that names the package and
+/// the command that installs it.
+#[test]
+fn a_missing_python_package_names_itself_and_its_install_command() {
+    let e = python_module("bloks3d_no_such_module", "bloks3d-no-such==1.0").unwrap_err();
+    assert!(
+        e.contains("bloks3d_no_such_module")
+            && e.contains("python3 -m pip install bloks3d-no-such==1.0"),
+        "{e}"
+    );
 }
 
 /// The VTK series loads in meshio with the right counts: 3 events × 4 parts in `run.pvd`,
@@ -188,16 +217,8 @@ fn python_with_meshio() -> Result<(), String> {
 /// 4 points with force vectors; 1 master; 1 plane polygon of 4 corners.
 #[test]
 fn vtk_series_loads_in_meshio() {
-    if let Err(why) = python_with_meshio() {
-        if std::env::var_os("CI").is_some() {
-            panic!("CI must run the VTK reader test: {why}");
-        }
-        // Straight to the process's stderr, past the test harness's capture, so the skip shows.
-        use std::io::Write as _;
-        let _ = writeln!(
-            std::io::stderr(),
-            "SKIPPED vtk_series_loads_in_meshio: {why}"
-        );
+    if let Err(why) = python_module("meshio", "meshio==5.3.5") {
+        skip_loudly("vtk_series_loads_in_meshio (the meshio reader check)", &why);
         return;
     }
     let dir = tempfile::tempdir().unwrap();
@@ -465,13 +486,16 @@ fn quick_deck_run_leaves_every_output() {
     // VTK's own XML reader loads every file of the series (meshio 5.3.5 cannot: it splits
     // polyhedra of different corner counts into blocks but not their cell data); the last blocks
     // file has one polyhedron cell per live block, with the issue's cell fields.
-    let has_vtk = Command::new("python3")
-        .args(["-c", "import vtk"])
-        .output()
-        .is_ok_and(|o| o.status.success());
-    if !has_vtk && std::env::var_os("CI").is_some() {
-        panic!("CI must run the VTK reader test: `python3 -m pip install vtk==9.5.2`");
-    }
+    let has_vtk = match python_module("vtk", "vtk==9.5.2") {
+        Ok(()) => true,
+        Err(why) => {
+            skip_loudly(
+                "quick_deck_run_leaves_every_output's VTK XML reader check",
+                &why,
+            );
+            false
+        }
+    };
     if has_vtk {
         let script = r#"
 import sys, os, vtk, xml.etree.ElementTree as ET

@@ -310,13 +310,28 @@ fn resume_from_another_folder_prints_the_run_summary_and_redraws_the_plot() {
     assert_eq!(summary(&resumed), summary(&straight), "{resumed}");
     assert!(err.contains("done:"), "the run's end line: {err}");
     assert!(run.join("shear.png").is_file(), "shear.png redrawn");
-    assert_eq!(std::fs::read_to_string(run.join("shear.csv")).unwrap(), shear);
-    assert!(!tmp.path().join("run").exists(), "nothing written beside the new folder");
+    assert_eq!(
+        std::fs::read_to_string(run.join("shear.csv")).unwrap(),
+        shear
+    );
+    assert!(
+        !tmp.path().join("run").exists(),
+        "nothing written beside the new folder"
+    );
     // inspect numbers the stage from 1, as check and the run log do, and shows the paths.
     let (code, out, _) = bloks3d(tmp.path(), &["inspect", "work/run/dragged_400"]);
     assert_eq!(code, Some(0));
-    assert!(out.contains("position: stage 1 command 5 cycle 400"), "{out}");
-    assert!(out.contains(&format!("run_dir: {}", work.canonicalize().unwrap().display())), "{out}");
+    assert!(
+        out.contains("position: stage 1 command 5 cycle 400"),
+        "{out}"
+    );
+    assert!(
+        out.contains(&format!(
+            "run_dir: {}",
+            work.canonicalize().unwrap().display()
+        )),
+        "{out}"
+    );
     let log = std::fs::read_to_string(run.join("run.log")).unwrap();
     assert!(log.contains("at stage 1 command 5 cycle 400"), "{log}");
 }

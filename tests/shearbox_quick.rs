@@ -2,7 +2,7 @@
 //! `-248` and `-317` (thesis §3.2.3's three normal stresses), run as a user runs them:
 //! `bloks3d run DECK` with no flags (the decks name their library and shear box in
 //! `// bloks3d-` comment lines). The three runs start together, one thread each, the first time a
-//! test needs them (about 2 minutes on 2 cores in the dev profile).
+//! test needs them (about 2 minutes on 2 cores in the release profile, `cargo test --release`).
 
 use bloks3d::io::shear::ShearRow;
 use std::path::{Path, PathBuf};

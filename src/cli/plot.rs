@@ -226,7 +226,10 @@ pub fn shear_charts(out: &Path, dir: &Path, size: (u32, u32)) -> anyhow::Result<
     };
     let stress = vec![
         ("shear stress".to_string(), mm_kpa(|r| r.shear_stress)),
-        ("normal stress (plate)".to_string(), mm_kpa(|r| r.normal_stress)),
+        (
+            "normal stress (plate)".to_string(),
+            mm_kpa(|r| r.normal_stress),
+        ),
         (
             "normal stress (plate + ring uplift)".to_string(),
             mm_kpa(|r| r.normal_stress_total),
@@ -245,7 +248,8 @@ pub fn shear_charts(out: &Path, dir: &Path, size: (u32, u32)) -> anyhow::Result<
             .collect(),
         None => Vec::new(),
     };
-    let charts: [(&str, &str, &str, Vec<(String, Vec<(f64, f64)>)>); 2] = [
+    type Lines = Vec<(String, Vec<(f64, f64)>)>;
+    let charts: [(&str, &str, &str, Lines); 2] = [
         (
             "shear_stress",
             "direct shear: stress against shear displacement",

@@ -6,8 +6,8 @@ use crate::commands::Dialect;
 use crate::commands::session::{DEFAULT_SEED, Progress, RunSettings};
 pub use crate::interp::directives::{DeckDirectives, deck_directives, default_library};
 use crate::interp::{self, RunControl};
-pub use crate::io::shear::{PEAK_DROP, Peak};
 use crate::io::shear::{self, Phase, ShearRow};
+pub use crate::io::shear::{PEAK_DROP, Peak};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 

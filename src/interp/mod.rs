@@ -225,8 +225,7 @@ fn locate(
         None => {
             rebase(&mut settings.deck_path);
             let abs = Path::new(&header.deck_abs_path);
-            if !settings.deck_path.is_file() && !header.deck_abs_path.is_empty() && abs.is_file()
-            {
+            if !settings.deck_path.is_file() && !header.deck_abs_path.is_empty() && abs.is_file() {
                 settings.deck_path = abs.to_path_buf();
             }
             if !settings.deck_path.is_file() {

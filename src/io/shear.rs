@@ -294,7 +294,10 @@ pub fn write_shear_csv(out: &Path, b: &ShearBox) -> std::io::Result<Vec<ShearRow
 pub fn read_shear_csv(path: &Path) -> Result<Vec<ShearRow>, String> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| format!("{}: cannot read: {e}", path.display()))?;
-    let mut lines = text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty());
+    let mut lines = text
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| !l.trim().is_empty());
     let header: Vec<&str> = lines
         .next()
         .ok_or_else(|| format!("{}: empty file", path.display()))?
@@ -519,95 +522,95 @@ mod tests {
 300,0.3,2,0,0,0.299,0,0,9,1800
 ";
 
-/// Issue 18 point 14: shear.csv has its units in the column names, a `phase` column and the
-/// plate's vertical displacement; it reads back as written, and a file of the older layout
-/// (no units, no phase) reads with the phase found from the shear displacement.
-#[test]
-fn shear_csv_has_units_in_its_names_and_a_phase() {
-    let d = tempfile::tempdir().unwrap();
-    std::fs::write(d.path().join("masters.csv"), MASTERS).unwrap();
-    let b: ShearBox = "0:1:0.09:2".parse().unwrap();
-    let rows = write_shear_csv(d.path(), &b).unwrap();
-    let text = std::fs::read_to_string(d.path().join("shear.csv")).unwrap();
-    let mut lines = text.lines();
-    assert_eq!(
-        lines.next().unwrap(),
-        "cycle,time_s,phase,shear_displacement_m,shear_stress_pa,normal_stress_pa,\
+    /// Issue 18 point 14: shear.csv has its units in the column names, a `phase` column and the
+    /// plate's vertical displacement; it reads back as written, and a file of the older layout
+    /// (no units, no phase) reads with the phase found from the shear displacement.
+    #[test]
+    fn shear_csv_has_units_in_its_names_and_a_phase() {
+        let d = tempfile::tempdir().unwrap();
+        std::fs::write(d.path().join("masters.csv"), MASTERS).unwrap();
+        let b: ShearBox = "0:1:0.09:2".parse().unwrap();
+        let rows = write_shear_csv(d.path(), &b).unwrap();
+        let text = std::fs::read_to_string(d.path().join("shear.csv")).unwrap();
+        let mut lines = text.lines();
+        assert_eq!(
+            lines.next().unwrap(),
+            "cycle,time_s,phase,shear_displacement_m,shear_stress_pa,normal_stress_pa,\
          ring_uplift_pa,normal_stress_total_pa,largest_contact_share,shear_stress_total_pa,\
          vertical_displacement_m"
-    );
-    let phases: Vec<&str> = lines.map(|l| l.split(',').nth(2).unwrap()).collect();
-    assert_eq!(phases, ["consolidating", "consolidating", "shearing"]);
-    assert_eq!(read_shear_csv(&d.path().join("shear.csv")).unwrap(), rows);
-    assert_eq!(rows[2].shear_stress, 270.0 / 0.09);
-    assert_eq!(rows[2].vertical_displacement, Some(0.299 - 0.3));
-    // The same rows in the older layout.
-    let old = d.path().join("old.csv");
-    let mut t = String::from(
-        "cycle,time,shear_displacement,shear_stress,normal_stress,ring_uplift,\
+        );
+        let phases: Vec<&str> = lines.map(|l| l.split(',').nth(2).unwrap()).collect();
+        assert_eq!(phases, ["consolidating", "consolidating", "shearing"]);
+        assert_eq!(read_shear_csv(&d.path().join("shear.csv")).unwrap(), rows);
+        assert_eq!(rows[2].shear_stress, 270.0 / 0.09);
+        assert_eq!(rows[2].vertical_displacement, Some(0.299 - 0.3));
+        // The same rows in the older layout.
+        let old = d.path().join("old.csv");
+        let mut t = String::from(
+            "cycle,time,shear_displacement,shear_stress,normal_stress,ring_uplift,\
          normal_stress_total,largest_contact_share,shear_stress_total\n",
-    );
-    for r in &rows {
-        t += &format!(
-            "{},{},{},{},{},{},{},,{}\n",
-            r.cycle,
-            r.time,
-            r.displacement,
-            r.shear_stress,
-            r.normal_stress,
-            r.ring_uplift,
-            r.normal_stress_total,
-            r.shear_stress_total
+        );
+        for r in &rows {
+            t += &format!(
+                "{},{},{},{},{},{},{},,{}\n",
+                r.cycle,
+                r.time,
+                r.displacement,
+                r.shear_stress,
+                r.normal_stress,
+                r.ring_uplift,
+                r.normal_stress_total,
+                r.shear_stress_total
+            );
+        }
+        std::fs::write(&old, t).unwrap();
+        let back = read_shear_csv(&old).unwrap();
+        for (a, b) in back.iter().zip(&rows) {
+            assert_eq!((a.phase, a.shear_stress), (b.phase, b.shear_stress));
+            assert_eq!(a.vertical_displacement, None);
+        }
+        // A missing column is named with the file and line.
+        std::fs::write(&old, "cycle,time\n1,2\n").unwrap();
+        let e = read_shear_csv(&old).unwrap_err();
+        assert!(
+            e.contains("old.csv: line 1: expected a column `shear_displacement_m`"),
+            "{e}"
         );
     }
-    std::fs::write(&old, t).unwrap();
-    let back = read_shear_csv(&old).unwrap();
-    for (a, b) in back.iter().zip(&rows) {
-        assert_eq!((a.phase, a.shear_stress), (b.phase, b.shear_stress));
-        assert_eq!(a.vertical_displacement, None);
-    }
-    // A missing column is named with the file and line.
-    std::fs::write(&old, "cycle,time\n1,2\n").unwrap();
-    let e = read_shear_csv(&old).unwrap_err();
-    assert!(
-        e.contains("old.csv: line 1: expected a column `shear_displacement_m`"),
-        "{e}"
-    );
-}
 
-/// Issue 18 point 14: the peak is the maximum of the shearing rows only when a drop follows.
-#[test]
-fn a_rising_curve_has_no_peak_within_the_travel() {
-    let row = |d: f64, s: f64| ShearRow {
-        cycle: 0,
-        time: 0.0,
-        phase: if d > 0.0 {
-            Phase::Shearing
-        } else {
-            Phase::Consolidating
-        },
-        displacement: d,
-        shear_stress: s,
-        normal_stress: 0.0,
-        ring_uplift: 0.0,
-        normal_stress_total: 0.0,
-        largest_contact_share: None,
-        shear_stress_total: s,
-        vertical_displacement: None,
-    };
-    let rising = [row(0.0, 9e5), row(0.001, 1e5), row(0.002, 2e5)];
-    let p = peak(&rising).unwrap();
-    assert!(!p.is_peak());
-    assert_eq!(
-        p,
-        Peak::NoneWithin {
-            travel: 0.002,
-            displacement: 0.002,
-            max: 2e5
-        }
-    );
-    let peaked = [row(0.0, 9e5), row(0.001, 2e5), row(0.002, 1e5)];
-    assert_eq!(peak(&peaked).unwrap().point(), (0.001, 2e5));
-    assert!(peak(&peaked[..1]).is_none());
-}
+    /// Issue 18 point 14: the peak is the maximum of the shearing rows only when a drop follows.
+    #[test]
+    fn a_rising_curve_has_no_peak_within_the_travel() {
+        let row = |d: f64, s: f64| ShearRow {
+            cycle: 0,
+            time: 0.0,
+            phase: if d > 0.0 {
+                Phase::Shearing
+            } else {
+                Phase::Consolidating
+            },
+            displacement: d,
+            shear_stress: s,
+            normal_stress: 0.0,
+            ring_uplift: 0.0,
+            normal_stress_total: 0.0,
+            largest_contact_share: None,
+            shear_stress_total: s,
+            vertical_displacement: None,
+        };
+        let rising = [row(0.0, 9e5), row(0.001, 1e5), row(0.002, 2e5)];
+        let p = peak(&rising).unwrap();
+        assert!(!p.is_peak());
+        assert_eq!(
+            p,
+            Peak::NoneWithin {
+                travel: 0.002,
+                displacement: 0.002,
+                max: 2e5
+            }
+        );
+        let peaked = [row(0.0, 9e5), row(0.001, 2e5), row(0.002, 1e5)];
+        assert_eq!(peak(&peaked).unwrap().point(), (0.001, 2e5));
+        assert!(peak(&peaked[..1]).is_none());
+    }
 }

@@ -46,7 +46,8 @@ fn peak_shear_stress_and_its_displacement_skip_the_plate_impact() {
 
 /// This build's shear.csv (units in the names, a phase column) of a curve that keeps rising:
 /// no peak within the travel.
-const SHEAR_RISING: &str = "cycle,time_s,phase,shear_displacement_m,shear_stress_pa,normal_stress_pa
+const SHEAR_RISING: &str =
+    "cycle,time_s,phase,shear_displacement_m,shear_stress_pa,normal_stress_pa
 100,0.1,consolidating,0,900000,150000
 200,0.2,shearing,0.001,100000,156000
 300,0.3,shearing,0.002,250000,160000
