@@ -433,15 +433,20 @@ impl Peak {
 }
 
 /// The peak of `(displacement, stress)` rows in order of displacement (the first of equal
-/// maxima); `None` without rows.
+/// maxima); `None` without rows. The drop must come while the box still moves: a row that
+/// advanced less than half the median advance per row (the box stopping at the end of its
+/// travel, where the stress relaxes) does not make the maximum a peak.
 pub fn shear_peak(rows: &[(f64, f64)]) -> Option<Peak> {
     let (i, &(displacement, stress)) = rows
         .iter()
         .enumerate()
         .max_by(|a, b| a.1.1.total_cmp(&b.1.1).then(b.0.cmp(&a.0)))?;
-    let drop = rows[i..]
-        .iter()
-        .any(|r| r.1 <= stress - PEAK_DROP * stress.abs());
+    let mut steps: Vec<f64> = rows.windows(2).map(|w| w[1].0 - w[0].0).collect();
+    steps.sort_by(f64::total_cmp);
+    let median = steps.get(steps.len() / 2).copied().unwrap_or(0.0);
+    let drop = (i + 1..rows.len()).any(|k| {
+        rows[k].1 <= stress - PEAK_DROP * stress.abs() && rows[k].0 - rows[k - 1].0 >= 0.5 * median
+    });
     Some(if drop {
         Peak::At {
             displacement,
@@ -578,7 +583,8 @@ mod tests {
         );
     }
 
-    /// Issue 18 point 14: the peak is the maximum of the shearing rows only when a drop follows.
+    /// Issue 18 point 14: the peak is the maximum of the shearing rows only when a drop follows
+    /// while the box still moves.
     #[test]
     fn a_rising_curve_has_no_peak_within_the_travel() {
         let row = |d: f64, s: f64| ShearRow {
@@ -612,5 +618,21 @@ mod tests {
         let peaked = [row(0.0, 9e5), row(0.001, 2e5), row(0.002, 1e5)];
         assert_eq!(peak(&peaked).unwrap().point(), (0.001, 2e5));
         assert!(peak(&peaked[..1]).is_none());
+        // Rising to the end of the travel, where the box stops (a short last step) and the
+        // stress relaxes: not a peak (the quick shear deck's curve).
+        let stopped = [
+            row(0.001, 1e5),
+            row(0.002, 1.5e5),
+            row(0.003, 2e5),
+            row(0.0031, 1.5e5),
+        ];
+        assert_eq!(
+            peak(&stopped),
+            Some(Peak::NoneWithin {
+                travel: 0.0031,
+                displacement: 0.003,
+                max: 2e5
+            })
+        );
     }
 }
