@@ -328,18 +328,18 @@ fn shear_report(out: &Path, rows: &[ShearRow], peak: &Peak) {
         .filter_map(|x| x.largest_contact_share)
         .fold(0.0f64, f64::max);
     println!("largest_contact_share_max_above_half_{at}: {worst:.3}");
-    // The upper half's whole horizontal reaction (ring + plate), its own maximum.
+    // The upper half's whole horizontal reaction (ring + plate): its own maximum (not a peak test).
     if let Some(t) = shearing
         .iter()
         .max_by(|a, b| a.shear_stress_total.total_cmp(&b.shear_stress_total))
     {
         println!(
-            "peak_shear_stress_total_kpa: {:.1}",
+            "max_shear_stress_total_kpa: {:.1}",
             t.shear_stress_total / 1e3
         );
         if t.normal_stress_total > 0.0 {
             println!(
-                "tau_total_over_sigma_total_at_its_peak: {:.3}",
+                "tau_total_over_sigma_total_at_its_max: {:.3}",
                 t.shear_stress_total / t.normal_stress_total
             );
         }
