@@ -68,13 +68,9 @@ fn members_are_lone_runs_and_a_second_start_skips_them() {
         "member,set,replicate,gravity,push,seed,ke,blocks,broken,state_hash,status,message"
     );
     assert_eq!(rows.len(), 5);
-    // broken_mass: no breakage in this engine, so an empty cell and the reason, never a zero.
+    // broken_mass: the deck has no BRKG, so no stone can break: 0 (docs/campaigns.md).
     for r in &rows[1..] {
-        assert!(
-            r.contains(",done,broken: broken_mass: this run has no breakage"),
-            "{r}"
-        );
-        assert!(r.contains(",32,,"), "{r}");
+        assert!(r.contains(",32,0,") && r.ends_with(",done,"), "{r}");
     }
     // A member equals the same deck run alone with the same seed.
     let m = out.join("s1-r1");
