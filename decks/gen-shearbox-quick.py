@@ -239,20 +239,31 @@ def write_lab(path, kpa, a):
 # that breaks is crushed. (Halves kept, dmin 31 mm at DT 0.06, stopped on the overlap guard:
 # docs/mechanisms.md "Demonstrations".)
 BRKG = (0, 1.0e6, 0.05, 3, 0.044)
+# A third sigma0, 10 MPa, chosen before running between the two tried (1 MPa: the sample is
+# crushed; 20 MPa: one stone breaks, during the plate's approach); m and dmin as BRKG.
+BRKG10 = (0, 1.0e7, 0.05, 3, 0.044)
+MEASURED10 = {
+    158: "// Measured (seeds 20100-20102, max shear stress while shearing): 116.5, 227.7, 110.3 kPa\n"
+         "// against 213.1, 395.8, 157.7 kPa without BRKG (mean -41%, secant friction angle 58.3 ->\n"
+         "// 43.8 deg); 1, 6 and 3 stones broken (0.13, 1.28, 0.59 kg).\n",
+    317: "// Measured (seeds 20100-20102, max shear stress while shearing): 255.5, 250.8, 113.6 kPa\n"
+         "// against 369.4, 583.4, 300.6 kPa without BRKG (mean -51%, secant friction angle 52.8 ->\n"
+         "// 33.1 deg); 9, 16 and 5 stones broken (1.14, 2.36, 0.47 kg).\n",
+}
 
-def brkg_deck(text, name, kpa):
+def brkg_deck(text, name, kpa, rec=BRKG, measured=None):
     """The quick deck `text` with BRKG switched on for the ballast after compaction and
     trimming, just before the plate is made: the same sample as the deck without it, breakable
     from the normal loading on."""
-    base = name.removesuffix("-brkg").replace("-brkg-", "-")
+    base = name.removesuffix("-brkg").removesuffix("-brkg10").replace("-brkg-", "-").replace("-brkg10-", "-")
     text = text.replace("// {0}: the large direct shear box".format(base),
         "// {0}: the large direct shear box".format(name), 1)
     note = ("// Breakable stones (BRKG, docs/mechanisms.md): from the normal loading on, the ballast (material 0)\n"
             "// splits when F/d^2 exceeds its Weibull strength: sigma0 %.4g Pa at d0 %.4g m, m %.4g; fragments\n"
             "// below dmin %.4g m leave as fines. history.csv: broken_mass, fines_mass, breaks. The same deck\n"
             "// without the BRKG command is decks/%s.deck; docs/mechanisms.md \"Demonstrations\" gives both.\n"
-            % (BRKG[1], BRKG[2], BRKG[3], BRKG[4], base))
-    measured = {
+            % (rec[1], rec[2], rec[3], rec[4], base))
+    measured = measured[kpa] if measured else {
         158: "// Measured (seed 20100): the plate's pressure BC never reaches 158 kPa (reaction at most\n"
              "// 4.8 kN of 14.2 kN): it stays a piston at 0.5 m/s and crushes the sample (280 splits,\n"
              "// 30.3 kg broken and to fines); peak shear stress 0.1 kPa against 213 kPa without BRKG.\n",
@@ -265,7 +276,7 @@ def brkg_deck(text, name, kpa):
     text = text.replace(run_with, note + measured + "// Run with: bloks3d run decks/%s.deck\n" % name)
     old = "CHNG\nTIMESTEP 0.1\n"
     assert old in text
-    text = text.replace(old, old + "BRKG\n1\n// mat sigma0 d0 m dmin\n%d %.6g %.6g %.6g %.6g\n" % BRKG)
+    text = text.replace(old, old + "BRKG\n1\n// mat sigma0 d0 m dmin\n%d %.6g %.6g %.6g %.6g\n" % rec)
     text = text.replace("// bloks3d-shear: 0:1:0.09:2\n16\n", "// bloks3d-shear: 0:1:0.09:2\n17\n")
     return text
 
@@ -278,6 +289,9 @@ def main():
         if kpa in (158, 317):
             bname = name + "-brkg" if kpa == 158 else name.replace("-%d" % kpa, "-brkg-%d" % kpa)
             open("decks/%s.deck" % bname, "w").write(brkg_deck(text, bname, kpa))
+            bname = bname.replace("-brkg", "-brkg10")
+            open("decks/%s.deck" % bname, "w").write(
+                brkg_deck(text, bname, kpa, BRKG10, MEASURED10))
         lab = name.replace("shearbox-quick", "shearbox-lab")
         write_lab("decks/%s.deck" % lab, kpa, APPARATUS)
 
