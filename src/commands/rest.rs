@@ -5,7 +5,7 @@
 //! the limits, and stops the run with an error when NCYCLE_MAX cycles pass without one. So a deck
 //! can shear a sample only once it is at rest under its load (docs/shearbox.md).
 
-use super::runn::{RestLimits, run_cycles, run_summary};
+use super::runn::{RestLimits, intervals, run_cycles, run_summary, track_run, validate_intervals};
 use super::session::{RunError, Session};
 use super::{Command, CommandSpec, DeckState, Layer, ParseCx, Validate};
 use crate::deck::{DeckWriter, PResult, Reader, Spanned, fmt_real};
@@ -55,7 +55,6 @@ impl Command for Rest {
     /// when none is.
     fn apply(&self, s: &mut Session) -> Result<(), RunError> {
         let n = u64::try_from(self.ncycle.value).unwrap_or(0);
-        let every = |v: &Spanned<i64>| u64::try_from(v.value).unwrap_or(0);
         let limits = RestLimits {
             ufr: self.ufr_max.value,
             kinetic_energy: self.ke_max.value,
@@ -65,7 +64,7 @@ impl Command for Rest {
             s,
             "REST",
             n,
-            [every(&self.nprint), every(&self.nplot), every(&self.nrestart)],
+            intervals([&self.nprint, &self.nplot, &self.nrestart]),
             Some(limits),
         )?;
         let summary = run_summary(s, "REST", eliminated_before)?;
@@ -103,30 +102,17 @@ impl Command for Rest {
     fn validate(&self, cx: &mut Validate<'_>) {
         cx.need_init();
         cx.positive_int(&self.ncycle, "NCYCLE_MAX");
-        for (v, f) in [
-            (&self.nprint, "NPRINT"),
-            (&self.nplot, "NPLOT"),
-            (&self.nrestart, "NRESTART"),
-        ] {
-            if v.value <= 0 {
-                cx.error_help(
-                    v.span,
-                    f,
-                    format!("must be positive, found {}", v.value),
-                    "REST checks the rest criteria at every print row, as RUNN prints",
-                );
-            }
-        }
+        validate_intervals(
+            cx,
+            [&self.nprint, &self.nplot, &self.nrestart],
+            "REST checks the rest criteria at every print row, as RUNN prints",
+        );
         cx.positive(&self.ufr_max, "UFR_MAX");
         cx.positive(&self.ke_max, "KE_MAX");
     }
     fn track(&self, st: &mut DeckState) {
         // At most NCYCLE_MAX cycles; the restarts it may write are RUNN's.
-        st.cycles += self.ncycle.value.max(0) as u64;
-        st.runs.push((
-            self.ncycle.value.max(0) as u64,
-            self.nrestart.value.max(0) as u64,
-        ));
+        track_run(st, &self.ncycle, &self.nrestart);
     }
     fn fmt_records(&self, w: &mut DeckWriter) {
         w.comment("NCYCLE_MAX NPRINT NPLOT NRESTART UFR_MAX KE_MAX");

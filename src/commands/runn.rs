@@ -25,6 +25,28 @@ pub fn restart_due(nrestart: u64, c1: u64) -> bool {
     nrestart > 0 && c1 > 0 && c1.is_multiple_of(nrestart)
 }
 
+/// The output intervals `[NPRINT, NPLOT, NRESTART]` as cycle counts (a negative one, refused by
+/// validation, counts as 0: never).
+pub(super) fn intervals(every: [&Spanned<i64>; 3]) -> [u64; 3] {
+    every.map(|v| u64::try_from(v.value).unwrap_or(0))
+}
+
+/// Refuses a non-positive NPRINT, NPLOT or NRESTART (`help` says why the command needs it).
+pub(super) fn validate_intervals(cx: &mut Validate<'_>, every: [&Spanned<i64>; 3], help: &str) {
+    for (v, f) in every.into_iter().zip(["NPRINT", "NPLOT", "NRESTART"]) {
+        if v.value <= 0 {
+            cx.error_help(v.span, f, format!("must be positive, found {}", v.value), help);
+        }
+    }
+}
+
+/// Books a run of at most `ncycle` cycles writing restarts every `nrestart` into the deck state.
+pub(super) fn track_run(st: &mut DeckState, ncycle: &Spanned<i64>, nrestart: &Spanned<i64>) {
+    st.cycles += ncycle.value.max(0) as u64;
+    st.runs
+        .push((ncycle.value.max(0) as u64, nrestart.value.max(0) as u64));
+}
+
 fn parse(r: &mut Reader<'_>, _cx: &ParseCx<'_>) -> PResult<Box<dyn Command>> {
     r.rec_hint(
         "cycle record",
@@ -51,13 +73,12 @@ impl Command for Runn {
     /// cycle.
     fn apply(&self, s: &mut Session) -> Result<(), RunError> {
         let n = u64::try_from(self.ncycle.value).unwrap_or(0);
-        let every = |v: &Spanned<i64>| u64::try_from(v.value).unwrap_or(0);
         let eliminated_before = s.world("RUNN")?.eliminations().len();
         run_cycles(
             s,
             "RUNN",
             n,
-            [every(&self.nprint), every(&self.nplot), every(&self.nrestart)],
+            intervals([&self.nprint, &self.nplot, &self.nrestart]),
             None,
         )?;
         let effect = format!("{n} cycles; {}", run_summary(s, "RUNN", eliminated_before)?);
@@ -66,20 +87,11 @@ impl Command for Runn {
     fn validate(&self, cx: &mut Validate<'_>) {
         cx.need_init();
         cx.positive_int(&self.ncycle, "NCYCLE");
-        for (v, f) in [
-            (&self.nprint, "NPRINT"),
-            (&self.nplot, "NPLOT"),
-            (&self.nrestart, "NRESTART"),
-        ] {
-            if v.value <= 0 {
-                cx.error_help(
-                    v.span,
-                    f,
-                    format!("must be positive, found {}", v.value),
-                    "the original divides the cycle number by it (a zero divides by zero)",
-                );
-            }
-        }
+        validate_intervals(
+            cx,
+            [&self.nprint, &self.nplot, &self.nrestart],
+            "the original divides the cycle number by it (a zero divides by zero)",
+        );
         if self.nrestart.value > 0
             && self.ncycle.value > 0
             && self.ncycle.value % self.nrestart.value != 0
@@ -96,11 +108,7 @@ impl Command for Runn {
         }
     }
     fn track(&self, st: &mut DeckState) {
-        st.cycles += self.ncycle.value.max(0) as u64;
-        st.runs.push((
-            self.ncycle.value.max(0) as u64,
-            self.nrestart.value.max(0) as u64,
-        ));
+        track_run(st, &self.ncycle, &self.nrestart);
     }
     fn fmt_records(&self, w: &mut DeckWriter) {
         w.comment("NCYCLE NPRINT NPLOT NRESTART");
