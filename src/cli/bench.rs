@@ -1,7 +1,10 @@
 //! `bloks3d bench`: the engine on a settled pile of random ~24-corner polyhedra (issue 3
-//! point 9). Prints particle-steps per second, contacts per block, the time split between
-//! neighbour search, contact detection, forces and integration, and bytes per block, for each
-//! thread count asked for, then the scaling of the rate against the first thread count.
+//! point 9), or on whole decks (`--deck`). Prints particle-steps per second, contacts per
+//! block, the time split between neighbour search, contact detection, forces and integration,
+//! and bytes per block, for each thread count asked for, then the scaling of the rate against
+//! the first thread count. With `--repeat R` every thread count is timed R times, the thread
+//! counts taking turns (1, 2, 1, 2, ...) from the same state, and the median is reported with
+//! the range, so that a machine's drift (frequency, other load) hits every count alike.
 
 use crate::engine::World;
 use crate::engine::scenario::{PileSpec, dropped_pile};
@@ -43,6 +46,164 @@ pub struct Args {
     /// Full check of every candidate pair every cycle (no rough update between full checks).
     #[arg(long)]
     pub full_checks: bool,
+    /// Timed rounds; each round times every thread count once, in turn. The median is reported.
+    #[arg(long, default_value_t = 3)]
+    pub repeat: usize,
+    /// Time whole decks instead of the pile (repeatable): each deck runs into a temporary run
+    /// folder (no VTK, no progress), and the rate is live blocks at the end × cycles / wall
+    /// time (outputs and restarts included).
+    #[arg(long)]
+    pub deck: Vec<std::path::PathBuf>,
+    /// The library of `--deck` runs (default: as `bloks3d run` finds it).
+    #[arg(long)]
+    pub library: Option<std::path::PathBuf>,
+}
+
+/// Median and range of a set of rates.
+fn median_range(v: &[f64]) -> (f64, f64, f64) {
+    let mut s = v.to_vec();
+    s.sort_by(|a, b| a.total_cmp(b));
+    let n = s.len();
+    if n == 0 {
+        return (0.0, 0.0, 0.0);
+    }
+    let med = if n % 2 == 1 {
+        s[n / 2]
+    } else {
+        0.5 * (s[n / 2 - 1] + s[n / 2])
+    };
+    (med, s[0], s[n - 1])
+}
+
+fn pools(threads: &[usize]) -> anyhow::Result<Vec<(usize, rayon::ThreadPool)>> {
+    threads
+        .iter()
+        .map(|&t| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(t)
+                .build()
+                .map(|p| (t, p))
+                .context("building the thread pool")
+        })
+        .collect()
+}
+
+/// Prints the scaling line from (threads, median rate) pairs.
+fn print_scaling(rates: &[(usize, f64)]) {
+    if let Some(&(t0, ps0)) = rates.first()
+        && rates.len() > 1
+    {
+        let line: Vec<String> = rates
+            .iter()
+            .map(|&(t, ps)| format!("{t} threads {:.2}x", ps / ps0.max(1e-12)))
+            .collect();
+        println!(
+            "scaling against {t0} threads (medians): {}",
+            line.join(", ")
+        );
+    }
+}
+
+/// `--deck`: each deck run whole, per thread count, `--repeat` rounds.
+fn run_decks(args: &Args) -> anyhow::Result<i32> {
+    use crate::commands::session::RunSettings;
+    use crate::interp::{RunControl, run_deck_session};
+    let pools = pools(&args.threads)?;
+    let mut status = 0;
+    for deck in &args.deck {
+        let text = std::fs::read_to_string(deck)
+            .with_context(|| format!("reading deck {}", deck.display()))?;
+        let directives = crate::interp::directives::deck_directives(deck, &text)?;
+        let library = args
+            .library
+            .clone()
+            .or(directives.library.clone())
+            .unwrap_or_else(|| crate::interp::directives::default_library(deck));
+        println!(
+            "deck {} (library {}): {} round(s) of {:?} threads",
+            deck.display(),
+            library.display(),
+            args.repeat.max(1),
+            args.threads
+        );
+        let mut rates: Vec<Vec<f64>> = vec![Vec::new(); pools.len()];
+        let mut hashes: Vec<String> = Vec::new();
+        for round in 0..args.repeat.max(1) {
+            for (k, (threads, pool)) in pools.iter().enumerate() {
+                let dir = std::env::temp_dir()
+                    .join(format!("bloks3d-bench-{}-{round}-{k}", std::process::id()));
+                let _ = std::fs::remove_dir_all(&dir);
+                let mut settings = RunSettings::new(deck, &dir, &library);
+                settings.vtk = false;
+                settings.threads = *threads;
+                settings.shear = directives.shear;
+                let ctl = RunControl {
+                    dialect: crate::commands::Dialect::Auto,
+                    progress: crate::commands::session::Progress::Quiet,
+                    stop_after_cycles: None,
+                };
+                let t = Instant::now();
+                let (session, fin) = pool
+                    .install(|| run_deck_session(settings, &ctl))
+                    .map_err(|e| anyhow::anyhow!("{}: {e}", deck.display()))?;
+                let secs = t.elapsed().as_secs_f64().max(1e-12);
+                let _ = std::fs::remove_dir_all(&dir);
+                let ps = fin.blocks as f64 * fin.cycles as f64 / secs;
+                rates[k].push(ps);
+                let split = session
+                    .world
+                    .as_ref()
+                    .map(|w| {
+                        let tm = w.timings();
+                        let tot = (tm.integration
+                            + tm.neighbour_search
+                            + tm.detection
+                            + tm.forces
+                            + tm.other)
+                            .as_secs_f64()
+                            .max(1e-12);
+                        let pct = |d: std::time::Duration| 100.0 * d.as_secs_f64() / tot;
+                        format!(
+                            "; last stage: neighbour search {:.1}%, detection {:.1}%, forces {:.1}%, integration {:.1}%, other {:.1}%; contacts/block {:.2}",
+                            pct(tm.neighbour_search),
+                            pct(tm.detection),
+                            pct(tm.forces),
+                            pct(tm.integration),
+                            pct(tm.other),
+                            w.contact_count() as f64 / w.block_count().max(1) as f64
+                        )
+                    })
+                    .unwrap_or_default();
+                println!(
+                    "  round {} threads {threads}: {} cycles, {} blocks, {secs:.2} s, {ps:.0} particle-steps/s{split}",
+                    round + 1,
+                    fin.cycles,
+                    fin.blocks
+                );
+                hashes.push(fin.state_hash);
+            }
+        }
+        let mut med = Vec::new();
+        for (k, (threads, _)) in pools.iter().enumerate() {
+            let (m, lo, hi) = median_range(&rates[k]);
+            println!("  threads {threads}: median {m:.0} particle-steps/s (range {lo:.0}-{hi:.0})");
+            med.push((*threads, m));
+        }
+        print_scaling(&med);
+        if hashes.windows(2).all(|w| w[0] == w[1]) {
+            println!(
+                "  final state_hash {} on every run",
+                hashes.first().map(String::as_str).unwrap_or("-")
+            );
+        } else {
+            eprintln!(
+                "error: {}: final state hashes differ between runs",
+                deck.display()
+            );
+            status = 1;
+        }
+    }
+    Ok(status)
 }
 
 /// Builds and settles the pile (or loads it).
@@ -95,6 +256,9 @@ fn pile(args: &Args) -> anyhow::Result<World> {
 
 /// Runs the subcommand; returns the exit status.
 pub fn run(args: Args) -> anyhow::Result<i32> {
+    if !args.deck.is_empty() {
+        return run_decks(&args);
+    }
     let settled = pile(&args)?;
     let n = settled.block_count();
     println!(
@@ -110,51 +274,48 @@ pub fn run(args: Args) -> anyhow::Result<i32> {
         settled.contact_count() as f64 / n.max(1) as f64,
         settled.slots().len()
     );
+    let pools = pools(&args.threads)?;
     let mut hashes = Vec::new();
-    let mut rates: Vec<(usize, f64)> = Vec::new();
-    for &threads in &args.threads {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .context("building the thread pool")?;
-        let mut w = settled.clone();
-        w.refresh_derived();
-        w.set_rough_update(!args.full_checks);
-        let (secs, timings) = pool.install(|| -> anyhow::Result<_> {
-            // One warm-up step (lists built, caches warm), then timing.
-            w.step()?;
-            w.reset_timings();
-            let t = Instant::now();
-            w.run(args.steps, |_| true)?;
-            Ok((t.elapsed().as_secs_f64(), w.timings()))
-        })?;
-        let ps = (n as f64 * args.steps as f64) / secs;
-        let total = secs.max(1e-12);
-        let pct = |d: std::time::Duration| 100.0 * d.as_secs_f64() / total;
-        println!(
-            "threads {threads}: {ps:.0} particle-steps/s ({:.3} ms/step); neighbour search {:.1}%, detection {:.1}%, forces {:.1}%, integration {:.1}%, other {:.1}%; {} rebuilds; contacts/block {:.2}",
-            1e3 * secs / args.steps as f64,
-            pct(timings.neighbour_search),
-            pct(timings.detection),
-            pct(timings.forces),
-            pct(timings.integration),
-            pct(timings.other),
-            timings.rebuilds,
-            w.contact_count() as f64 / n.max(1) as f64
-        );
-        hashes.push((threads, w.state_hash_hex()));
-        rates.push((threads, ps));
+    let mut rates: Vec<Vec<f64>> = vec![Vec::new(); pools.len()];
+    for round in 0..args.repeat.max(1) {
+        for (k, (threads, pool)) in pools.iter().enumerate() {
+            let mut w = settled.clone();
+            w.refresh_derived();
+            w.set_rough_update(!args.full_checks);
+            let (secs, timings) = pool.install(|| -> anyhow::Result<_> {
+                // One warm-up step (lists built, caches warm), then timing.
+                w.step()?;
+                w.reset_timings();
+                let t = Instant::now();
+                w.run(args.steps, |_| true)?;
+                Ok((t.elapsed().as_secs_f64(), w.timings()))
+            })?;
+            let ps = (n as f64 * args.steps as f64) / secs;
+            let total = secs.max(1e-12);
+            let pct = |d: std::time::Duration| 100.0 * d.as_secs_f64() / total;
+            println!(
+                "round {} threads {threads}: {ps:.0} particle-steps/s ({:.3} ms/step); neighbour search {:.1}%, detection {:.1}%, forces {:.1}%, integration {:.1}%, other {:.1}%; {} rebuilds; contacts/block {:.2}",
+                round + 1,
+                1e3 * secs / args.steps as f64,
+                pct(timings.neighbour_search),
+                pct(timings.detection),
+                pct(timings.forces),
+                pct(timings.integration),
+                pct(timings.other),
+                timings.rebuilds,
+                w.contact_count() as f64 / n.max(1) as f64
+            );
+            hashes.push((*threads, w.state_hash_hex()));
+            rates[k].push(ps);
+        }
     }
-    // Thread scaling: each count's rate against the first count's, from the same run.
-    if let Some(&(t0, ps0)) = rates.first()
-        && rates.len() > 1
-    {
-        let line: Vec<String> = rates
-            .iter()
-            .map(|&(t, ps)| format!("{t} threads {:.2}x", ps / ps0.max(1e-12)))
-            .collect();
-        println!("scaling against {t0} threads: {}", line.join(", "));
+    let mut med = Vec::new();
+    for (k, (threads, _)) in pools.iter().enumerate() {
+        let (m, lo, hi) = median_range(&rates[k]);
+        println!("threads {threads}: median {m:.0} particle-steps/s (range {lo:.0}-{hi:.0})");
+        med.push((*threads, m));
     }
+    print_scaling(&med);
     let m = settled.memory_breakdown();
     let per = |x: usize| x as f64 / n.max(1) as f64;
     println!(
@@ -166,7 +327,7 @@ pub fn run(args: Args) -> anyhow::Result<i32> {
         std::mem::size_of::<crate::engine::PairSlot>(),
         per(m.scratch)
     );
-    for (t, h) in &hashes {
+    for (t, h) in hashes.iter().take(pools.len()) {
         println!(
             "state_hash after {} steps on {t} threads: {h}",
             args.steps + 1

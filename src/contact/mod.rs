@@ -13,7 +13,7 @@ pub mod slm;
 pub mod support;
 pub mod types;
 
-pub use pair::{detect_pair, rough_update};
+pub use pair::{PlaneOutcome, detect_pair, detect_pair_into, rough_update, rough_update_into};
 pub use support::PosedBlock;
 pub use types::{ContactState, DetectParams, FeatureKind, PairHistory, PairOutcome};
 

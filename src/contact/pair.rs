@@ -7,7 +7,7 @@ use super::support::PosedBlock;
 use super::types::{
     ContactState, DetectParams, FeatureKind, PairHistory, PairOutcome, PlaneResult,
 };
-use super::{ContactGeometry, ContactPoints, CpMethod, fcp, points, slm};
+use super::{CommonPlane, ContactGeometry, ContactPoints, CpMethod, fcp, points, slm};
 
 /// Full check of the pair (A, B): the common plane by the chosen method (warm-started from
 /// `warm` when given), the contact state (gap < 0 real, gap < 3·TOLCTC potential, else none;
@@ -18,6 +18,20 @@ pub fn detect_pair(
     warm: Option<&PairHistory>,
     params: &DetectParams,
 ) -> PairOutcome {
+    let mut points = ContactPoints::new();
+    let o = detect_pair_into(a, b, warm, params, &mut points);
+    o.with_points(points)
+}
+
+/// [`detect_pair`] with the contact points written into `points` (cleared when the contact is
+/// not real): the engine's form, which fills its pair slot in place.
+pub fn detect_pair_into(
+    a: &PosedBlock,
+    b: &PosedBlock,
+    warm: Option<&PairHistory>,
+    params: &DetectParams,
+    points: &mut ContactPoints,
+) -> PlaneOutcome {
     let r = match params.method {
         CpMethod::Slm => slm::common_plane(a, b, warm, params),
         CpMethod::Fcp => fcp::common_plane(a, b, warm, params),
@@ -29,7 +43,7 @@ pub fn detect_pair(
     } else {
         ContactState::None
     };
-    finish(a, b, r, state)
+    finish(a, b, r, state, points)
 }
 
 /// Rough update (engine.md §4.5): moves the plane using the stored nearest features, without a
@@ -43,6 +57,19 @@ pub fn rough_update(
     history: &PairHistory,
     params: &DetectParams,
 ) -> Option<PairOutcome> {
+    let mut points = ContactPoints::new();
+    rough_update_into(a, b, history, params, &mut points).map(|o| o.with_points(points))
+}
+
+/// [`rough_update`] with the contact points written into `points`; `points` is left as it was
+/// when the result is `None`.
+pub fn rough_update_into(
+    a: &PosedBlock,
+    b: &PosedBlock,
+    history: &PairHistory,
+    params: &DetectParams,
+    points: &mut ContactPoints,
+) -> Option<PlaneOutcome> {
     let r = match history.method {
         CpMethod::Slm => slm::rough(a, b, history)?,
         CpMethod::Fcp => fcp::rough(a, b, history)?,
@@ -60,29 +87,58 @@ pub fn rough_update(
     } else {
         ContactState::None
     };
-    Some(finish(a, b, r, state))
+    Some(finish(a, b, r, state, points))
 }
 
-fn finish(a: &PosedBlock, b: &PosedBlock, r: PlaneResult, state: ContactState) -> PairOutcome {
+/// A pair's outcome without its contact points (written in place by the `_into` forms).
+#[derive(Clone, Copy, Debug)]
+pub struct PlaneOutcome {
+    /// Real, potential or none.
+    pub state: ContactState,
+    /// The common plane.
+    pub plane: CommonPlane,
+    /// Gap (negative for overlap).
+    pub gap: f64,
+    /// What the next step needs.
+    pub history: PairHistory,
+}
+
+impl PlaneOutcome {
+    fn with_points(self, points: ContactPoints) -> PairOutcome {
+        PairOutcome {
+            state: self.state,
+            geometry: ContactGeometry {
+                plane: self.plane,
+                gap: self.gap,
+                points,
+            },
+            history: self.history,
+        }
+    }
+}
+
+fn finish(
+    a: &PosedBlock,
+    b: &PosedBlock,
+    r: PlaneResult,
+    state: ContactState,
+    points: &mut ContactPoints,
+) -> PlaneOutcome {
     let mut history = r.history;
-    let mut pts = ContactPoints::new();
     if state == ContactState::Real {
         let (ha, hb) = history.hints();
-        let (p, ka, kb) = points::contact_points(a, b, &r.plane, r.gap, ha, hb);
-        pts = p;
+        let (ka, kb) = points::contact_points_into(a, b, &r.plane, r.gap, ha, hb, points);
         history.kind_a = ka;
         history.kind_b = kb;
     } else {
+        points.clear();
         history.kind_a = FeatureKind::Unknown;
         history.kind_b = FeatureKind::Unknown;
     }
-    PairOutcome {
+    PlaneOutcome {
         state,
-        geometry: ContactGeometry {
-            plane: r.plane,
-            gap: r.gap,
-            points: pts,
-        },
+        plane: r.plane,
+        gap: r.gap,
         history,
     }
 }

@@ -64,6 +64,23 @@ pub fn contact_points(
     hint_a: usize,
     hint_b: usize,
 ) -> (ContactPoints, FeatureKind, FeatureKind) {
+    let mut out = ContactPoints::new();
+    let (ka, kb) = contact_points_into(a, b, plane, gap, hint_a, hint_b, &mut out);
+    (out, ka, kb)
+}
+
+/// [`contact_points`] written into `out` (cleared first), so that the engine fills its pair
+/// slot's buffer in place instead of moving a 20-point list through the return values.
+pub fn contact_points_into(
+    a: &PosedBlock,
+    b: &PosedBlock,
+    plane: &CommonPlane,
+    gap: f64,
+    hint_a: usize,
+    hint_b: usize,
+    out: &mut ContactPoints,
+) -> (FeatureKind, FeatureKind) {
+    out.clear();
     let n = plane.normal;
     let scale = (a.radius + b.radius).max(f64::MIN_POSITIVE);
     let band = gap.abs().max(1e-9 * scale);
@@ -79,7 +96,7 @@ pub fn contact_points(
         w,
         gap,
         eps: 1e-9 * scale,
-        out: ContactPoints::new(),
+        out,
         seen: [[0.0; 2]; MAX_CONTACT_POINTS],
         plane_a: face_plane_of(a, fa),
         plane_b: face_plane_of(b, fb),
@@ -155,7 +172,7 @@ pub fn contact_points(
             }
         }
     }
-    (bld.out, fa.kind(), fb.kind())
+    (fa.kind(), fb.kind())
 }
 
 /// Selects the feature of `blk` facing along `dir`: the corners within `band` of the deepest
@@ -165,13 +182,14 @@ fn select(blk: &PosedBlock, dir: &Vec3, hint: usize, band: f64) -> (Feat, usize)
     let (s, top) = blk.support(dir, hint);
     let thr = top - band;
     let c = blk.corners;
-    let nb = &blk.topology.neighbours;
+    let nb = blk.topology.adjacency();
     let in_band = |i: usize| dir.dot(&c[i]) >= thr;
     // Count the band corners (at most 3 needed to decide), walking from s.
     let mut count = 1usize;
     let mut second = usize::MAX;
     let mut best_second = f64::NEG_INFINITY;
-    for &j in &nb[s] {
+    for &j in nb.of_corner(s) {
+        let j = j as usize;
         let v = dir.dot(&c[j]);
         if v >= thr {
             count += 1;
@@ -187,7 +205,10 @@ fn select(blk: &PosedBlock, dir: &Vec3, hint: usize, band: f64) -> (Feat, usize)
     }
     if count == 2 {
         // Unless a neighbour's neighbour is also in the band, this is the edge (s, second).
-        let more = nb[second].iter().any(|&k| k != s && in_band(k));
+        let more = nb
+            .of_corner(second)
+            .iter()
+            .any(|&k| k as usize != s && in_band(k as usize));
         if !more {
             return (Feat::Edge(s, second), s);
         }
@@ -213,7 +234,7 @@ fn select(blk: &PosedBlock, dir: &Vec3, hint: usize, band: f64) -> (Feat, usize)
     }
 }
 
-struct Builder<'a, 'b> {
+struct Builder<'a, 'b, 'o> {
     a: &'a PosedBlock<'b>,
     b: &'a PosedBlock<'b>,
     n: Vec3,
@@ -222,7 +243,7 @@ struct Builder<'a, 'b> {
     w: Vec3,
     gap: f64,
     eps: f64,
-    out: ContactPoints,
+    out: &'o mut ContactPoints,
     seen: [P2; MAX_CONTACT_POINTS],
     /// Outward normal and offset of the face feature of A (of B), computed once.
     plane_a: Option<(Vec3, f64)>,
@@ -236,7 +257,7 @@ fn face_plane_of(blk: &PosedBlock, f: Feat) -> Option<(Vec3, f64)> {
     }
 }
 
-impl Builder<'_, '_> {
+impl Builder<'_, '_, '_> {
     fn proj(&self, x: &Vec3) -> P2 {
         let r = x - self.p0;
         [r.dot(&self.u), r.dot(&self.w)]

@@ -35,7 +35,7 @@ impl<'a> PosedBlock<'a> {
     #[inline]
     pub fn support(&self, dir: &Vec3, start: usize) -> (usize, f64) {
         let c = self.corners;
-        let nb = &self.topology.neighbours;
+        let nb = self.topology.adjacency();
         let mut best = if start < c.len() { start } else { 0 };
         let mut bv = dir.dot(&c[best]);
         if nb.len() != c.len() {
@@ -45,7 +45,8 @@ impl<'a> PosedBlock<'a> {
         for _ in 0..c.len() {
             let mut next = best;
             let mut nv = bv;
-            for &j in &nb[best] {
+            for &j in nb.of_corner(best) {
+                let j = j as usize;
                 let v = dir.dot(&c[j]);
                 if v > nv {
                     nv = v;

@@ -41,6 +41,7 @@ impl Prototype {
                 edges: poly.edges.clone(),
                 edge_faces: poly.edge_faces.clone(),
                 neighbours: poly.neighbours.clone(),
+                adjacency: Default::default(),
             }),
             volume: um.volume,
             moments: um.principal_moments,

@@ -39,6 +39,11 @@ pub struct PairSlot {
     pub warm: Option<PairHistory>,
     /// Sum of both blocks' step moves since the pair's last full check.
     pub moved: f64,
+    /// How much more the two blocks may move before a discarded, clearly separated pair needs
+    /// its next full check ([`super::detect::separated_clearance`]). Derived: not saved, and a
+    /// restart's first cycle checks the pair in full, which gives the same result.
+    #[serde(skip)]
+    pub clearance: Clearance,
     /// Shear history.
     pub hist: ShearHistory,
     /// Forces of this step.
@@ -65,6 +70,7 @@ impl PairSlot {
             },
             warm: None,
             moved: 0.0,
+            clearance: Clearance::default(),
             hist: ShearHistory::default(),
             force: PairForce::default(),
             mech: SlotMech::default(),
@@ -77,6 +83,17 @@ impl PairSlot {
     /// Whether the pair is in real contact (some point in penetration).
     pub fn touching(&self) -> bool {
         self.force.active_points > 0
+    }
+}
+
+/// A derived motion budget (see [`PairSlot::clearance`]). It is not physical state: two slots
+/// that differ only in it compare equal, and it is not serialised.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Clearance(pub f64);
+
+impl PartialEq for Clearance {
+    fn eq(&self, _: &Self) -> bool {
+        true
     }
 }
 
@@ -431,15 +448,33 @@ impl Contacts {
                 }
                 Other::Block(j) => {
                     let b = &blocks[j as usize];
-                    let r = a.radius + b.radius;
-                    let near = (a.position - b.position).norm_squared() <= r * r;
-                    if !near {
-                        s.warm = None;
+                    let mv = a.step_move + b.step_move;
+                    if rough && !ctx.first_cycle && mv <= ctx.tolctc && mv < s.clearance.0 {
+                        // Apart by more than the blocks have moved since the full check that
+                        // found them apart: that check's outcome again (`separated_clearance`).
+                        // A discarded pair's full check left `moved` = 0 and `warm` = None.
+                        s.clearance.0 -= mv;
+                        false
+                    } else {
+                        s.clearance.0 = 0.0;
+                        let r = a.radius + b.radius;
+                        let near = (a.position - b.position).norm_squared() <= r * r;
+                        if !near {
+                            s.warm = None;
+                        }
+                        if !rough {
+                            s.moved = f64::INFINITY;
+                        }
+                        near && detect_blocks(
+                            a,
+                            b,
+                            &mut s.warm,
+                            &mut s.moved,
+                            &mut s.clearance.0,
+                            &ctx,
+                            &mut s.geom,
+                        )
                     }
-                    if !rough {
-                        s.moved = f64::INFINITY;
-                    }
-                    near && detect_blocks(a, b, &mut s.warm, &mut s.moved, &ctx, &mut s.geom)
                 }
             };
             // States (engine.md §4.5): gap < 3·TOLCTC is kept (potential or real), else discarded.

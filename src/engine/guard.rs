@@ -94,6 +94,17 @@ pub(super) fn check_overlap(
             continue;
         }
         let a = &bodies.blocks[s.a as usize];
+        let vol = match s.b {
+            Other::Block(j) => a.volume.min(bodies.blocks[j as usize].volume),
+            Other::Plane(_) => a.volume,
+        };
+        // Clearly within the limit (depth³ well below frac³·6V/π): no cube root needed.
+        let d = s.force.max_depth;
+        if d.is_finite()
+            && d * d * d < 0.999 * frac * frac * frac * 6.0 * vol / std::f64::consts::PI
+        {
+            continue;
+        }
         let size = match s.b {
             Other::Block(j) => a.size().min(bodies.blocks[j as usize].size()),
             Other::Plane(_) => a.size(),

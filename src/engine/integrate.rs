@@ -84,9 +84,14 @@ pub fn refresh_corners(b: &mut Block) {
     }
     let mut mv2: f64 = 0.0;
     let rs = r.matrix() * b.scale;
+    let pos = b.position;
     for (w, c) in b.world_corners.iter_mut().zip(b.shape.corners.iter()) {
-        let nw = b.position + rs * c;
-        mv2 = mv2.max((nw - *w).norm_squared());
+        let nw = pos + rs * c;
+        let d2 = (nw - *w).norm_squared();
+        // `f64::max` without its NaN branches: a NaN move leaves mv2 as `max` would.
+        if d2 > mv2 {
+            mv2 = d2;
+        }
         *w = nw;
     }
     b.step_move = mv2.sqrt();

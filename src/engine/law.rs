@@ -330,9 +330,16 @@ fn per_point<L: PairLaw>(
 #[inline]
 fn normal_spring(d: f64, props: &PairProps, k: &LawConstants, variant: Variant) -> f64 {
     match variant {
-        Variant::Bloks3d => props.kn * d + props.k1 * d.powf(k.power2),
+        Variant::Bloks3d => props.kn * d + props.k1 * pow_power2(d, k.power2),
         Variant::Linear => props.kn * d,
     }
+}
+
+/// d^POWER2, with POWER2 = 1 (the decks' usual value) as d itself: the value libm's `pow`
+/// returns for an exponent of one, without the call.
+#[inline]
+fn pow_power2(d: f64, power2: f64) -> f64 {
+    if power2 == 1.0 { d } else { d.powf(power2) }
 }
 
 /// What [`common_plane_law`] asks of a pair's law: the normal spring force of a point at depth
@@ -418,7 +425,7 @@ impl PairLaw for MechLaw {
     fn spring(&self, d: f64) -> f64 {
         match self.normal {
             MechNormal::Table { kn, k1, power2 } => match self.variant {
-                Variant::Bloks3d => kn * d + k1 * d.powf(power2),
+                Variant::Bloks3d => kn * d + k1 * pow_power2(d, power2),
                 Variant::Linear => kn * d,
             },
             MechNormal::Hertz { fn_pair, dsum } => fn_pair * (d / dsum),

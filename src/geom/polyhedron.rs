@@ -17,8 +17,62 @@ pub struct Polyhedron {
     pub edges: Vec<[usize; 2]>,
     /// For each edge, the first and second face that contain it.
     pub edge_faces: Vec<[usize; 2]>,
-    /// For each corner, its neighbour corners (joined by an edge).
+    /// For each corner, its neighbour corners (joined by an edge). Replace it with
+    /// [`Polyhedron::set_neighbours`], which also drops the flat copy below.
     pub neighbours: Vec<Vec<usize>>,
+    /// `neighbours` as one flat array, built at first use (derived: never saved or compared).
+    #[serde(skip)]
+    pub adjacency: AdjacencyCache,
+}
+
+/// Corner neighbours in one flat array (compressed rows): the neighbours of corner `i` are
+/// `list[start[i]..start[i + 1]]`, in the order of [`Polyhedron::neighbours`]. The support walk
+/// reads them every GJK iteration; one contiguous block of `u32`s per shape keeps that walk in
+/// a few cache lines instead of one heap block per corner.
+#[derive(Clone, Debug, Default)]
+pub struct Adjacency {
+    start: Vec<u32>,
+    list: Vec<u32>,
+}
+
+impl Adjacency {
+    /// The flat form of per-corner neighbour lists.
+    pub fn of(neighbours: &[Vec<usize>]) -> Self {
+        let mut start = Vec::with_capacity(neighbours.len() + 1);
+        let mut list = Vec::with_capacity(neighbours.iter().map(Vec::len).sum());
+        start.push(0);
+        for n in neighbours {
+            list.extend(n.iter().map(|&j| j as u32));
+            start.push(list.len() as u32);
+        }
+        Adjacency { start, list }
+    }
+    /// Number of corners.
+    #[inline]
+    pub fn len(&self) -> usize {
+        self.start.len().saturating_sub(1)
+    }
+    /// Whether there are no corners.
+    #[inline]
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+    /// Neighbours of corner `i`.
+    #[inline]
+    pub fn of_corner(&self, i: usize) -> &[u32] {
+        &self.list[self.start[i] as usize..self.start[i + 1] as usize]
+    }
+}
+
+/// The lazily built [`Adjacency`] of a polyhedron. Derived data: two caches always compare
+/// equal, so polyhedra compare by their topology alone.
+#[derive(Clone, Debug, Default)]
+pub struct AdjacencyCache(std::sync::OnceLock<Adjacency>);
+
+impl PartialEq for AdjacencyCache {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
 }
 
 impl Polyhedron {
@@ -54,7 +108,22 @@ impl Polyhedron {
             edges,
             edge_faces,
             neighbours,
+            adjacency: AdjacencyCache::default(),
         }
+    }
+
+    /// The corner neighbours as one flat array (built at the first call).
+    #[inline]
+    pub fn adjacency(&self) -> &Adjacency {
+        self.adjacency
+            .0
+            .get_or_init(|| Adjacency::of(&self.neighbours))
+    }
+
+    /// Replaces the corner neighbour lists (and drops their flat copy).
+    pub fn set_neighbours(&mut self, neighbours: Vec<Vec<usize>>) {
+        self.neighbours = neighbours;
+        self.adjacency = AdjacencyCache::default();
     }
 
     /// Largest distance from the origin of the corner frame to a corner (the library's `farest`

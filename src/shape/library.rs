@@ -67,7 +67,8 @@ impl ParticlePrototype {
         let corners: Vec<Vec3> = shape.corners.iter().map(|p| p - c).collect();
         let faces = split_faces(&shape.faces, MAX_FACE_CORNERS);
         let mut p = Polyhedron::from_faces(corners, faces);
-        p.neighbours = cyclic_neighbours(&p);
+        let nb = cyclic_neighbours(&p);
+        p.set_neighbours(nb);
         let farest = p.farthest_corner();
         ParticlePrototype {
             caption: caption.replace(['\n', '\r'], " "),
@@ -652,7 +653,7 @@ impl<'a> Reader<'a> {
             neighbours.push(nb);
         }
         let mut p = Polyhedron::from_faces(corners, faces);
-        p.neighbours = neighbours;
+        p.set_neighbours(neighbours);
         Ok((p, face_pos))
     }
 }
