@@ -5,9 +5,13 @@
 
 use rayon::prelude::*;
 
-/// Below this many items a loop runs on the calling thread even with several threads: a
-/// fork–join costs tens of microseconds, more than the work of a few dozen blocks or pairs.
-pub(super) const MIN_PARALLEL: usize = 64;
+/// Below this many items a loop runs on the calling thread even with several threads. Waking
+/// the sleeping workers and joining them costs tens of microseconds a loop (and the woken
+/// workers spin for a while after it); a block's integration or a pair's detection costs about
+/// half a microsecond, so a loop must hold a few hundred items before two threads gain. At 64,
+/// the 40-cube `decks/perf-pile40.deck` (about 100–200 slots) ran 2.2× slower on 2 threads than
+/// on 1 (docs/performance.md).
+pub(super) const MIN_PARALLEL: usize = 512;
 
 /// Whether a loop over `len` items goes to the rayon pool.
 #[inline]
