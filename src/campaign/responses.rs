@@ -5,6 +5,7 @@
 //! A response is written `name` or `name(key=value, ...)` (positional values fill the keys in
 //! the order listed by [`KINDS`]). Values are in the units of the run's files: Pa, m, J, s.
 
+use crate::geom::clip::{Region, clipped_volume};
 use crate::io::shear::{Peak, Phase, ShearRow, peak, read_shear_csv};
 use std::fmt;
 use std::path::{Path, PathBuf};
@@ -45,7 +46,12 @@ pub const KINDS: &[(&str, &str, &str)] = &[
     (
         "air_voids",
         "x0 y0 z0 x1 y1 z1 cycle?",
-        "1 − (volume of the free blocks whose centroid lies in the box) / (box volume), latest VTK blocks (or at cycle)",
+        "1 − (volume of the free blocks inside the box, each polyhedron clipped exactly to it) / (box volume), latest VTK blocks (or at cycle)",
+    ),
+    (
+        "air_voids_cylinder",
+        "x y r z0 z1 cycle?",
+        "1 − (volume of the free blocks inside the vertical cylinder of axis (x, y), radius r, z0 ≤ z ≤ z1, each clipped to it) / (π r² (z1 − z0)), latest VTK blocks (or at cycle)",
     ),
     (
         "lateral_resistance",
@@ -110,6 +116,17 @@ pub enum Response {
         lo: [f64; 3],
         /// High corner of the box (m).
         hi: [f64; 3],
+        /// The VTK snapshot's cycle (default: the last).
+        cycle: Option<u64>,
+    },
+    /// Air voids of a vertical cylinder.
+    AirVoidsCylinder {
+        /// Axis position (x, y) (m).
+        axis: [f64; 2],
+        /// Radius (m).
+        r: f64,
+        /// Bottom and top heights (m).
+        z: [f64; 2],
         /// The VTK snapshot's cycle (default: the last).
         cycle: Option<u64>,
     },
@@ -292,6 +309,26 @@ impl Response {
                     cycle: count("cycle")?,
                 }
             }
+            "air_voids_cylinder" => {
+                let (x, y) = (req(num("x")?), req(num("y")?));
+                let (r, z0, z1) = (req(num("r")?), req(num("z0")?), req(num("z1")?));
+                if r <= 0.0 {
+                    return Err(format!(
+                        "air_voids_cylinder: r: expected a radius > 0, found {r}"
+                    ));
+                }
+                if z1 <= z0 {
+                    return Err(format!(
+                        "air_voids_cylinder: expected z0 < z1, found z0 = {z0}, z1 = {z1}"
+                    ));
+                }
+                Response::AirVoidsCylinder {
+                    axis: [x, y],
+                    r,
+                    z: [z0, z1],
+                    cycle: count("cycle")?,
+                }
+            }
             "lateral_resistance" => {
                 let axis = match get("axis") {
                     None => None,
@@ -349,7 +386,14 @@ impl Response {
                 at,
                 from_cycle,
             } => settlement(run, *master, at, *from_cycle),
-            Response::AirVoids { lo, hi, cycle } => air_voids(run, *lo, *hi, *cycle),
+            Response::AirVoids { lo, hi, cycle } => {
+                air_voids(run, &Region::aabb(*lo, *hi), *cycle)
+            }
+            Response::AirVoidsCylinder { axis, r, z, cycle } => air_voids(
+                run,
+                &Region::cylinder(axis[0], axis[1], *r, z[0], z[1]),
+                *cycle,
+            ),
             Response::LateralResistance {
                 master,
                 axis,
@@ -621,12 +665,10 @@ pub fn volume_centroid(corners: &[[f64; 3]], faces: &[Vec<usize>]) -> (f64, [f64
     (v, c)
 }
 
-fn air_voids(
-    run: &Path,
-    lo: [f64; 3],
-    hi: [f64; 3],
-    cycle: Option<u64>,
-) -> Result<f64, ResponseError> {
+/// Air voids of `region` in the run's VTK blocks file: 1 − (solid volume inside the region)
+/// / (region volume), each free block's polyhedron clipped exactly to the region
+/// (`geom::clip`); pieces of masters (walls, plates, ties) are not aggregate.
+fn air_voids(run: &Path, region: &Region, cycle: Option<u64>) -> Result<f64, ResponseError> {
     let path = blocks_vtu(run, cycle)?;
     let (_, blocks) = crate::io::vtk_read::read_blocks(&path)
         .map_err(|e| ResponseError(format!("air_voids: {e:#}")))?;
@@ -641,19 +683,21 @@ fn air_voids(
         ));
     }
     let mut solid = 0.0;
-    for (b, m) in blocks.iter().zip(&master) {
-        // Pieces of masters (box walls, plates, ties) are not aggregate.
+    for (k, (b, m)) in blocks.iter().zip(&master).enumerate() {
         if *m >= 0.0 {
             continue;
         }
-        let corners: Vec<[f64; 3]> = b.corners.iter().map(|p| [p.x, p.y, p.z]).collect();
-        let (v, c) = volume_centroid(&corners, &b.faces);
-        if (0..3).all(|i| lo[i] <= c[i] && c[i] <= hi[i]) {
-            solid += v;
+        if let Some(bad) = b.faces.iter().flatten().find(|&&i| i >= b.corners.len()) {
+            return err(format!(
+                "air_voids: {}: block {k}: a face names corner {bad} of {}",
+                path.display(),
+                b.corners.len()
+            ));
         }
+        let corners: Vec<[f64; 3]> = b.corners.iter().map(|p| [p.x, p.y, p.z]).collect();
+        solid += clipped_volume(&corners, &b.faces, &region.planes);
     }
-    let vbox = (hi[0] - lo[0]) * (hi[1] - lo[1]) * (hi[2] - lo[2]);
-    Ok(1.0 - solid / vbox)
+    Ok(1.0 - solid / region.volume)
 }
 
 #[cfg(test)]

@@ -1,6 +1,7 @@
 //! Convex polyhedra, their mass properties, and the one module that converts to and from
 //! parry3d's types (`parry_conv`). Pure functions of their inputs.
 
+pub mod clip;
 pub mod hull;
 pub mod mass;
 pub mod parry_conv;
