@@ -1,6 +1,6 @@
 //! `bloks3d campaign CAMPAIGN.toml`: replicates and parameter sweeps of a deck template on a
 //! local pool of member processes or as a Slurm job array; `campaign collect CAMPAIGN_OUT`
-//! and `campaign member CAMPAIGN_OUT ID` (docs/campaigns.md).
+//! `campaign member CAMPAIGN_OUT ID` and `campaign response RUN SPEC...` (docs/campaigns.md).
 
 use crate::campaign::{Campaign, collect, member, pool, slurm};
 use clap::Subcommand;
@@ -50,6 +50,37 @@ enum Sub {
         /// The member id (its folder name, e.g. s0-r1).
         id: String,
     },
+    /// Read responses (docs/campaigns.md "Responses") from one finished run folder, e.g.
+    /// `air_voids_cylinder(x=0.4, y=0.4, r=0.1525, z0=0.1, z1=0.71)`; one `spec = value`
+    /// line each.
+    Response {
+        /// The run folder (`bloks3d run --out`).
+        run: PathBuf,
+        /// The responses.
+        #[arg(required = true)]
+        specs: Vec<String>,
+    },
+}
+
+/// `campaign response RUN SPEC...`: each response's value, or its error (exit status 1).
+fn responses(run: &Path, specs: &[String]) -> anyhow::Result<i32> {
+    let mut code = 0;
+    for spec in specs {
+        match crate::campaign::responses::Response::parse(spec) {
+            Err(e) => {
+                eprintln!("error: {e}");
+                code = 1;
+            }
+            Ok(r) => match r.extract(run) {
+                Ok(v) => println!("{spec} = {v}"),
+                Err(e) => {
+                    eprintln!("error: {spec}: {e}");
+                    code = 1;
+                }
+            },
+        }
+    }
+    Ok(code)
 }
 
 fn report(out: &Path) -> anyhow::Result<i32> {
@@ -87,6 +118,7 @@ pub fn run(args: Args) -> anyhow::Result<i32> {
             }
             return Ok(if r.status == "done" { 0 } else { 1 });
         }
+        Some(Sub::Response { run, specs }) => return responses(&run, &specs),
         None => {}
     }
     let Some(file) = args.campaign.clone() else {
