@@ -386,9 +386,7 @@ impl Response {
                 at,
                 from_cycle,
             } => settlement(run, *master, at, *from_cycle),
-            Response::AirVoids { lo, hi, cycle } => {
-                air_voids(run, &Region::aabb(*lo, *hi), *cycle)
-            }
+            Response::AirVoids { lo, hi, cycle } => air_voids(run, &Region::aabb(*lo, *hi), *cycle),
             Response::AirVoidsCylinder { axis, r, z, cycle } => air_voids(
                 run,
                 &Region::cylinder(axis[0], axis[1], *r, z[0], z[1]),

@@ -436,13 +436,14 @@ mod tests {
             sum += v;
         }
         assert!(close(sum, 1.0, 1e-12), "{sum}");
-        // The octant x ≥ 0.1, y ≥ 0.05, z ≥ −0.07: 0.6 × 0.75 × 0.48.
+        // The octant x ≥ 0.1, y ≥ 0.05, z ≥ −0.07 of the cube [−0.3, 0.7] × [−0.2, 0.8] ×
+        // [−0.45, 0.55]: 0.6 × 0.75 × 0.62.
         let v = clipped_volume(
             &c,
             &f,
             &Region::aabb([0.1, 0.05, -0.07], [5.0, 5.0, 5.0]).planes,
         );
-        assert!(close(v, 0.6 * 0.75 * 0.48, 1e-12), "{v}");
+        assert!(close(v, 0.6 * 0.75 * 0.62, 1e-12), "{v}");
     }
 
     /// A cube well inside a cylinder keeps its volume; a cube covering the disc keeps π r² h,
@@ -501,7 +502,8 @@ mod tests {
         )))
         .expect("libraries/lib02.lib");
         let p = &lib.particles[0].shape;
-        let rot = nalgebra::UnitQuaternion::from_scaled_axis(crate::geom::Vec3::new(0.3, -1.1, 0.7));
+        let rot =
+            nalgebra::UnitQuaternion::from_scaled_axis(crate::geom::Vec3::new(0.3, -1.1, 0.7));
         let corners: Vec<[f64; 3]> = p
             .corners
             .iter()
@@ -516,7 +518,10 @@ mod tests {
         for d in [-0.5, -0.2, 0.0, 0.1, 0.45] {
             let n = [0.3, -0.5, 0.8];
             let nc = dot(&n, &[0.2, 0.3, 0.4]);
-            let h = HalfSpace { n, d: nc + d * 0.05 };
+            let h = HalfSpace {
+                n,
+                d: nc + d * 0.05,
+            };
             let g = HalfSpace {
                 n: [-n[0], -n[1], -n[2]],
                 d: -(nc + d * 0.05),
@@ -525,7 +530,10 @@ mod tests {
                 clipped_volume(&corners, &p.faces, &[h]),
                 clipped_volume(&corners, &p.faces, &[g]),
             );
-            assert!(close(a + b, whole, 1e-12), "d = {d}: {a} + {b} against {whole}");
+            assert!(
+                close(a + b, whole, 1e-12),
+                "d = {d}: {a} + {b} against {whole}"
+            );
             assert!(a > last && b > 0.0, "d = {d}: {a} after {last}");
             last = a;
         }

@@ -181,7 +181,10 @@ fn air_voids_of_a_box_from_the_vtk_blocks() {
     // A box that holds part of the cube but not its centroid (x 0.52 to 0.6): 0.03 of its
     // 0.1 in x.
     let v = get("air_voids(0.52, 0.4, 0.1, 0.6, 0.6, 0.2)", d.path()).unwrap();
-    assert!((v - (1.0 - 0.03 * 0.1 * 0.099 / 0.0016)).abs() < 1e-12, "{v}");
+    assert!(
+        (v - (1.0 - 0.03 * 0.1 * 0.099 / 0.0016)).abs() < 1e-12,
+        "{v}"
+    );
     // The master's piece does not count as aggregate.
     let v = get("air_voids(0.4, 0.4, 0, 0.6, 0.6, 0.2)", d.path()).unwrap();
     assert!((v - 0.875).abs() < 1e-12, "{v}");
@@ -200,7 +203,11 @@ fn air_voids_of_a_box_from_the_vtk_blocks() {
     .unwrap();
     let want = 1.0 - 0.1 * 0.1 * 0.099 / (std::f64::consts::PI * 0.04 * 0.1);
     assert!((v - want).abs() < 1e-12, "{v} against {want}");
-    let v = get("air_voids_cylinder(0.5, 0.5, 0.05, 0.1, 0.2, cycle=10)", d.path()).unwrap();
+    let v = get(
+        "air_voids_cylinder(0.5, 0.5, 0.05, 0.1, 0.2, cycle=10)",
+        d.path(),
+    )
+    .unwrap();
     assert!((v - 0.01).abs() < 1e-5, "{v}");
 }
 
@@ -241,10 +248,22 @@ fn bad_specs_say_what_was_expected() {
         ),
         ("settlement(master=1, cycle=-3)", "whole number"),
         ("air_voids(1,1,1,0,2,2)", "x0 < x1"),
-        ("air_voids_cylinder(0.5, 0.5, 0, 0, 1)", "r: expected a radius > 0"),
-        ("air_voids_cylinder(0.5, 0.5, 0.1, 1, 1)", "expected z0 < z1"),
-        ("air_voids_cylinder(0.5, 0.5, 0.1, 0)", "expected a value for `z1`"),
-        ("air_voids_cylinder(0.5, 0.5, x, 0, 1)", "r: expected a number"),
+        (
+            "air_voids_cylinder(0.5, 0.5, 0, 0, 1)",
+            "r: expected a radius > 0",
+        ),
+        (
+            "air_voids_cylinder(0.5, 0.5, 0.1, 1, 1)",
+            "expected z0 < z1",
+        ),
+        (
+            "air_voids_cylinder(0.5, 0.5, 0.1, 0)",
+            "expected a value for `z1`",
+        ),
+        (
+            "air_voids_cylinder(0.5, 0.5, x, 0, 1)",
+            "r: expected a number",
+        ),
         ("lateral_resistance(master=1, axis=z)", "expected x or y"),
         ("blocks(x=1)", "unknown key `x`"),
         ("blocks(", "expected `)`"),
