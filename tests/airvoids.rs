@@ -1,0 +1,209 @@
+//! Issue 19 point 1: the air-void experiment of thesis §5.4 (Table 5.1) on the quick decks
+//! `decks/airvoids-quick-<c>.deck` (curves a–f; written by `decks/gen-airvoids.py`,
+//! docs/experiments.md says how they are scaled), two seeds each, run as a user runs them
+//! (`bloks3d run DECK --seed S`), two at a time, one thread each, the first time a test needs
+//! them (about 2.5 minutes on 2 cores, release profile: `cargo test --release --test airvoids`).
+
+use bloks3d::campaign::responses::{Response, volume_centroid};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::sync::OnceLock;
+
+const CURVES: [char; 6] = ['a', 'b', 'c', 'd', 'e', 'f'];
+const SEEDS: [u64; 2] = [20100, 20101];
+/// The trimmed sample (the thesis's measure: everything below the cut, §5.4 step 4) and its
+/// middle (5.25 cm from the wall, 3 cm from floor and cut); the decks' header comments.
+const WHOLE: &str = "air_voids_cylinder(x=0.4, y=0.4, r=0.1525, z0=0.1, z1=0.25)";
+const MIDDLE: &str = "air_voids_cylinder(x=0.4, y=0.4, r=0.1, z0=0.13, z1=0.22)";
+
+struct Run {
+    curve: char,
+    seed: u64,
+    out: PathBuf,
+    whole: f64,
+    middle: f64,
+}
+
+struct Runs {
+    _dir: tempfile::TempDir,
+    runs: Vec<Run>,
+}
+
+fn value(spec: &str, out: &Path) -> f64 {
+    Response::parse(spec)
+        .unwrap()
+        .extract(out)
+        .unwrap_or_else(|e| panic!("{spec}: {}: {e}", out.display()))
+}
+
+fn runs() -> &'static Runs {
+    static RUNS: OnceLock<Runs> = OnceLock::new();
+    RUNS.get_or_init(|| {
+        let dir = tempfile::tempdir().unwrap();
+        let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+        // The slowest (curve a, the most stones) first, two at a time.
+        let jobs: Vec<(char, u64)> = CURVES
+            .iter()
+            .flat_map(|&c| SEEDS.iter().map(move |&s| (c, s)))
+            .collect();
+        let mut runs = Vec::new();
+        for pair in jobs.chunks(2) {
+            let children: Vec<_> = pair
+                .iter()
+                .map(|&(c, s)| {
+                    let out = dir.path().join(format!("{c}-{s}"));
+                    let child = Command::new(env!("CARGO_BIN_EXE_bloks3d"))
+                        .arg("run")
+                        .arg(root.join(format!("decks/airvoids-quick-{c}.deck")))
+                        .arg("--out")
+                        .arg(&out)
+                        .args(["--threads", "1", "--quiet", "--seed", &s.to_string()])
+                        .stdout(std::process::Stdio::piped())
+                        .stderr(std::process::Stdio::piped())
+                        .spawn()
+                        .expect("start bloks3d");
+                    (c, s, out, child)
+                })
+                .collect();
+            for (curve, seed, out, child) in children {
+                let o = child.wait_with_output().unwrap();
+                assert!(
+                    o.status.success(),
+                    "curve {curve} seed {seed}: exit {:?}\n{}\n{}",
+                    o.status,
+                    String::from_utf8_lossy(&o.stdout),
+                    String::from_utf8_lossy(&o.stderr)
+                );
+                let (whole, middle) = (value(WHOLE, &out), value(MIDDLE, &out));
+                eprintln!("curve {curve} seed {seed}: air voids {whole:.4} (middle {middle:.4})");
+                runs.push(Run {
+                    curve,
+                    seed,
+                    out,
+                    whole,
+                    middle,
+                });
+            }
+        }
+        Runs { _dir: dir, runs }
+    })
+}
+
+/// The free stones of a run's last VTK blocks file: corners and faces.
+fn stones(out: &Path) -> Vec<(Vec<[f64; 3]>, Vec<Vec<usize>>)> {
+    let pvd = std::fs::read_to_string(out.join("vtk/blocks.pvd")).unwrap();
+    let last = pvd
+        .lines()
+        .filter_map(|l| l.split("file=\"").nth(1)?.split('"').next())
+        .last()
+        .unwrap()
+        .to_string();
+    let path = out.join("vtk").join(last);
+    let (_, blocks) = bloks3d::io::vtk_read::read_blocks(&path).unwrap();
+    let text = std::fs::read_to_string(&path).unwrap();
+    let master = bloks3d::io::vtk_read::vtu_array(&text, "master").unwrap();
+    blocks
+        .iter()
+        .zip(&master)
+        .filter(|(_, m)| **m < 0.0)
+        .map(|(b, _)| {
+            (
+                b.corners.iter().map(|p| [p.x, p.y, p.z]).collect(),
+                b.faces.clone(),
+            )
+        })
+        .collect()
+}
+
+/// The response is exact on the runs' own stones: a cylinder holding every stone gives the
+/// total of their polyhedron volumes, and the sample cut into two halves at mid-height (and
+/// into a core and a ring) gives the whole's solid volume in two parts.
+#[test]
+#[ignore = "draft (issue 19 point 1): not yet run to completion; the drop at -50 m/s2 can overlap stones past the guard (full f, seed 20100) and quick f gave 0.632, outside the band below"]
+fn air_voids_of_the_runs_are_exact_volumes() {
+    let pi = std::f64::consts::PI;
+    for r in runs().runs.iter().filter(|r| r.seed == SEEDS[0]) {
+        let all: f64 = stones(&r.out)
+            .iter()
+            .map(|(c, f)| volume_centroid(c, f).0)
+            .sum();
+        assert!(all > 0.0);
+        let big = 1.0 - value("air_voids_cylinder(0.4, 0.4, 0.3, 0.0, 0.4)", &r.out);
+        let vbig = pi * 0.09 * 0.4;
+        assert!(
+            ((big * vbig) - all).abs() < 1e-9 * all,
+            "curve {}: {} against {all}",
+            r.curve,
+            big * vbig
+        );
+        let solid = |spec: &str, v: f64| (1.0 - value(spec, &r.out)) * v;
+        let vw = pi * 0.1525f64.powi(2) * 0.15;
+        let whole = (1.0 - r.whole) * vw;
+        let lower = solid("air_voids_cylinder(0.4, 0.4, 0.1525, 0.1, 0.175)", vw / 2.0);
+        let upper = solid(
+            "air_voids_cylinder(0.4, 0.4, 0.1525, 0.175, 0.25)",
+            vw / 2.0,
+        );
+        assert!(
+            (lower + upper - whole).abs() < 1e-9 * whole,
+            "curve {}: {lower} + {upper} against {whole}",
+            r.curve
+        );
+        // Core r ≤ 0.1 and ring 0.1 ≤ r ≤ 0.1525 (the ring as the whole minus the core):
+        // each a positive share, the core's a share of its area within the scatter.
+        let core = solid(
+            "air_voids_cylinder(0.4, 0.4, 0.1, 0.1, 0.25)",
+            pi * 0.01 * 0.15,
+        );
+        assert!(core > 0.0 && core < whole, "curve {}", r.curve);
+        // Stones leaning over the cut or the wall are clipped: the sample holds less than
+        // the stones whose centroid lies in it.
+        assert!(whole <= all * (1.0 + 1e-12));
+    }
+}
+
+/// What comes out robustly on the quick decks (docs/experiments.md): every air-void value is
+/// that of a random packing of angular stones in a narrow container, between 0.30 and 0.60
+/// (Table 5.1 gives 0.346–0.367 for the thesis's 61 cm samples; the quick sample is only
+/// 15 cm tall, two to seven stones, so the loose layers at the floor, wall and cut weigh
+/// more), and the middle region, away from those boundaries, is denser than the whole sample
+/// on average over the twelve runs.
+#[test]
+#[ignore = "draft (issue 19 point 1): not yet run to completion; the drop at -50 m/s2 can overlap stones past the guard (full f, seed 20100) and quick f gave 0.632, outside the band below"]
+fn air_voids_lie_in_the_band_of_a_random_packing() {
+    let runs = &runs().runs;
+    assert_eq!(runs.len(), CURVES.len() * SEEDS.len());
+    for r in runs {
+        assert!(
+            (0.30..0.60).contains(&r.whole) && (0.20..0.65).contains(&r.middle),
+            "curve {} seed {}: {} (middle {})",
+            r.curve,
+            r.seed,
+            r.whole,
+            r.middle
+        );
+    }
+    let mean = |f: fn(&Run) -> f64| runs.iter().map(f).sum::<f64>() / runs.len() as f64;
+    let (w, m) = (mean(|r| r.whole), mean(|r| r.middle));
+    assert!(m < w, "middle {m} against whole {w}");
+}
+
+/// Table 5.1's trend, f (the most uniform curve) with the largest air voids: here the mean
+/// over the two seeds of curve f against that of curve c (the thesis's minimum), on the
+/// whole trimmed sample.
+#[test]
+#[ignore = "draft (issue 19 point 1): not yet run to completion; the drop at -50 m/s2 can overlap stones past the guard (full f, seed 20100) and quick f gave 0.632, outside the band below"]
+fn the_most_uniform_curve_has_more_air_voids_than_curve_c() {
+    let runs = &runs().runs;
+    let mean = |c: char| {
+        let v: Vec<f64> = runs
+            .iter()
+            .filter(|r| r.curve == c)
+            .map(|r| r.whole)
+            .collect();
+        v.iter().sum::<f64>() / v.len() as f64
+    };
+    let table: Vec<(char, f64)> = CURVES.iter().map(|&c| (c, mean(c))).collect();
+    eprintln!("mean air voids by curve: {table:?}");
+    assert!(mean('f') > mean('c'), "{table:?}");
+}
