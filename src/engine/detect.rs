@@ -85,3 +85,104 @@ pub fn detect_blocks(
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::engine::integrate::refresh_corners;
+    use crate::engine::scenario::random_stone;
+    use crate::geom::Vec3;
+    use nalgebra::UnitQuaternion;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    /// The skip's premise (`separated_clearance`): after random rigid motions whose largest
+    /// corner moves sum to less than the budget, a cold full check still finds the pair apart
+    /// beyond 3·TOLCTC and discards it (the moves approach B to A along the line of centres).
+    #[test]
+    fn a_pair_moved_within_its_clearance_is_still_discarded() {
+        let tolctc = 1.8e-3;
+        let params = DetectParams::new(tolctc, 0.15);
+        let mut rng = ChaCha8Rng::seed_from_u64(7);
+        let mut tested = 0;
+        for _ in 0..200 {
+            let pa = random_stone(&mut rng, 0.04, 20);
+            let pb = random_stone(&mut rng, 0.04, 20);
+            let ra = UnitQuaternion::from_scaled_axis(Vec3::new(rng.random(), rng.random(), 1.0));
+            let mut a = Block::new(&pa, Vec3::zeros(), ra, 0, 2650.0, tolctc);
+            let dir = Vec3::new(
+                rng.random_range(-1.0..1.0),
+                rng.random_range(-1.0..1.0),
+                0.5,
+            )
+            .normalize();
+            let sep = a.radius + rng.random_range(0.0..0.03);
+            let mut b = Block::new(
+                &pb,
+                dir * sep,
+                UnitQuaternion::identity(),
+                0,
+                2650.0,
+                tolctc,
+            );
+            let (mut warm, mut moved, mut clear) = (None, 0.0, 0.0);
+            let mut out = empty_geometry();
+            if detect_blocks(&a, &b, &mut warm, &mut moved, &mut clear, &params, &mut out)
+                || clear <= 0.0
+            {
+                continue;
+            }
+            tested += 1;
+            // Random small rigid motions of both blocks, stopped before the budget is spent.
+            let mut spent = 0.0;
+            loop {
+                let (mut a2, mut b2) = (a.clone(), b.clone());
+                // B approaches A along the line of centres; both also wander and turn.
+                b2.position -= dir * (0.03 * clear);
+                for blk in [&mut a2, &mut b2] {
+                    let wander = Vec3::new(
+                        rng.random_range(-1.0..1.0),
+                        rng.random_range(-1.0..1.0),
+                        rng.random_range(-1.0..1.0),
+                    );
+                    blk.position += wander * (0.01 * clear);
+                    blk.orientation = UnitQuaternion::from_scaled_axis(
+                        Vec3::new(rng.random(), rng.random(), rng.random()) * 0.02,
+                    ) * blk.orientation;
+                    refresh_corners(blk);
+                }
+                let mv = a2.step_move + b2.step_move;
+                if spent + mv >= clear {
+                    break;
+                }
+                spent += mv;
+                a = a2;
+                b = b2;
+                let (mut w2, mut m2, mut c2) = (None, 0.0, 0.0);
+                let mut o2 = empty_geometry();
+                assert!(
+                    !detect_blocks(&a, &b, &mut w2, &mut m2, &mut c2, &params, &mut o2),
+                    "moved {spent} within the clearance {clear}, yet the pair was kept"
+                );
+            }
+        }
+        assert!(tested > 50, "only {tested} separated pairs were drawn");
+    }
+
+    fn empty_geometry() -> ContactGeometry {
+        ContactGeometry {
+            plane: crate::contact::CommonPlane {
+                normal: Vec3::zeros(),
+                point: Vec3::zeros(),
+            },
+            gap: f64::INFINITY,
+            points: crate::contact::ContactPoints::new(),
+        }
+    }
+
+    #[test]
+    fn the_clearance_is_the_distance_beyond_three_tolerances_less_one_percent() {
+        assert_eq!(separated_clearance(0.01, 1e-3), 0.99 * 0.007);
+        assert_eq!(separated_clearance(2e-3, 1e-3), 0.0);
+    }
+}

@@ -643,8 +643,13 @@ impl World {
     }
 
     /// Starts a RUNN: the cycle counter restarts at 0 (first-step halving unless restarted).
+    /// Every shape's flat corner adjacency is built here, so that the cycles do not allocate it
+    /// when a block first meets another.
     pub fn begin_run(&mut self) {
         self.clock.cycle = 0;
+        for b in &self.bodies.blocks {
+            b.shape.adjacency();
+        }
     }
 
     /// Marks the world as restarted (RRST): turns off first-step halving for the rest of the
