@@ -89,13 +89,16 @@ fn runs() -> &'static Runs {
     })
 }
 
+/// One stone: its corners and faces.
+type Stone = (Vec<[f64; 3]>, Vec<Vec<usize>>);
+
 /// The free stones of a run's last VTK blocks file: corners and faces.
-fn stones(out: &Path) -> Vec<(Vec<[f64; 3]>, Vec<Vec<usize>>)> {
+fn stones(out: &Path) -> Vec<Stone> {
     let pvd = std::fs::read_to_string(out.join("vtk/blocks.pvd")).unwrap();
     let last = pvd
         .lines()
         .filter_map(|l| l.split("file=\"").nth(1)?.split('"').next())
-        .last()
+        .next_back()
         .unwrap()
         .to_string();
     let path = out.join("vtk").join(last);
