@@ -41,19 +41,28 @@ fn dt_cause(model: &Model, bodies: &Bodies) -> String {
         .iter()
         .map(|p| p.kn + p.k1)
         .fold(0.0, f64::max);
-    let m = bodies
-        .blocks
-        .iter()
-        .filter(|b| b.alive && !b.fixed)
-        .map(|b| b.mass)
+    let free = || bodies.blocks.iter().filter(|b| b.alive && !b.fixed);
+    let m = free().map(|b| b.mass).fold(f64::INFINITY, f64::min);
+    let m_ecc = free()
+        .map(|b| eccentric_mass(b.mass, b.moments.min(), b.radius))
         .fold(f64::INFINITY, f64::min);
     format!(
-        "time step DT = {:.3e} s against √(m/Kn) = {:.3e} s (lightest block {:.3e} kg, stiffest pair Kn = {:.3e} N/m); a stable explicit step needs DT well below 2√(m/Kn)",
+        "time step DT = {:.3e} s against √(m/Kn) = {:.3e} s (lightest block {:.3e} kg, stiffest pair Kn = {:.3e} N/m) and √(m_e/Kn) = {:.3e} s for a contact at a block's bounding radius (eccentric effective mass m_e = {:.3e} kg, 1/m_e = 1/m + r²/I_min); a stable explicit step needs DT well below 2√(m_e/Kn) divided by √(points in contact)",
         model.params.consts.dt,
         (m / kn).sqrt(),
         m,
-        kn
+        kn,
+        (m_ecc / kn).sqrt(),
+        m_ecc
     )
+}
+
+/// The effective mass a contact force sees at distance `r` from a block's centroid, pushing
+/// across the axis of the smallest principal moment `i_min`: 1/m_e = 1/m + r²/I_min (the
+/// translational and rotational responses of the point add; docs/performance.md, the launches
+/// of perf-drop1000).
+pub fn eccentric_mass(mass: f64, i_min: f64, r: f64) -> f64 {
+    1.0 / (1.0 / mass + r * r / i_min)
 }
 
 /// Stops at the first live block with a non-finite position or velocity.
@@ -233,4 +242,20 @@ pub(super) fn check_energy(
         });
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::eccentric_mass;
+
+    /// A force at the surface of a uniform sphere (I = 2/5·m·R², perpendicular to the radius):
+    /// the point responds as a mass m/3.5 (1/m_e = 1/m + R²/I = 3.5/m).
+    #[test]
+    fn a_sphere_struck_at_its_surface_responds_as_two_sevenths_of_its_mass() {
+        let (m, r) = (0.3, 0.02);
+        let me = eccentric_mass(m, 0.4 * m * r * r, r);
+        assert!((me - m / 3.5).abs() < 1e-15 * m, "{me}");
+        // At the centroid the block responds with its whole mass.
+        assert_eq!(eccentric_mass(m, 0.4 * m * r * r, 0.0), m);
+    }
 }

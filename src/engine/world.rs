@@ -1029,6 +1029,10 @@ mod tests {
         assert!(msg.starts_with("cycle "), "{msg}");
         assert!(msg.contains("DT = ") && msg.contains("√(m/Kn)"), "{msg}");
         assert!(
+            msg.contains("√(m_e/Kn)") && msg.contains("eccentric"),
+            "{msg}"
+        );
+        assert!(
             matches!(
                 err,
                 EngineError::EnergyGrowth { .. }
