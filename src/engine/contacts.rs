@@ -86,10 +86,12 @@ impl PairSlot {
     }
 }
 
-/// A derived motion budget (see [`PairSlot::clearance`]). It is not physical state: two slots
-/// that differ only in it compare equal, and it is not serialised.
+/// A derived motion budget (see [`PairSlot::clearance`]) and the TOLCTC it was computed
+/// with (a CHNG that changes TOLCTC changes the discard distance, so the budget then lapses).
+/// It is not physical state: two slots that differ only in it compare equal, and it is not
+/// serialised.
 #[derive(Clone, Copy, Debug, Default)]
-pub struct Clearance(pub f64);
+pub struct Clearance(pub f64, pub f64);
 
 impl PartialEq for Clearance {
     fn eq(&self, _: &Self) -> bool {
@@ -449,14 +451,19 @@ impl Contacts {
                 Other::Block(j) => {
                     let b = &blocks[j as usize];
                     let mv = a.step_move + b.step_move;
-                    if rough && !ctx.first_cycle && mv <= ctx.tolctc && mv < s.clearance.0 {
+                    if rough
+                        && !ctx.first_cycle
+                        && mv <= ctx.tolctc
+                        && mv < s.clearance.0
+                        && s.clearance.1 == ctx.tolctc
+                    {
                         // Apart by more than the blocks have moved since the full check that
                         // found them apart: that check's outcome again (`separated_clearance`).
                         // A discarded pair's full check left `moved` = 0 and `warm` = None.
                         s.clearance.0 -= mv;
                         false
                     } else {
-                        s.clearance.0 = 0.0;
+                        s.clearance = Clearance(0.0, ctx.tolctc);
                         let r = a.radius + b.radius;
                         let near = (a.position - b.position).norm_squared() <= r * r;
                         if !near {
