@@ -59,6 +59,20 @@ pub struct Args {
     pub library: Option<std::path::PathBuf>,
 }
 
+/// The phases of the cycle as shares of `total` seconds.
+fn phase_split(tm: &crate::engine::StepTimings, total: f64) -> String {
+    let total = total.max(1e-12);
+    let pct = |d: std::time::Duration| 100.0 * d.as_secs_f64() / total;
+    format!(
+        "neighbour search {:.1}%, detection {:.1}%, forces {:.1}%, integration {:.1}%, other {:.1}%",
+        pct(tm.neighbour_search),
+        pct(tm.detection),
+        pct(tm.forces),
+        pct(tm.integration),
+        pct(tm.other)
+    )
+}
+
 /// Median and range of a set of rates.
 fn median_range(v: &[f64]) -> (f64, f64, f64) {
     let mut s = v.to_vec();
@@ -155,21 +169,14 @@ fn run_decks(args: &Args) -> anyhow::Result<i32> {
                     .as_ref()
                     .map(|w| {
                         let tm = w.timings();
-                        let tot = (tm.integration
+                        let tot = tm.integration
                             + tm.neighbour_search
                             + tm.detection
                             + tm.forces
-                            + tm.other)
-                            .as_secs_f64()
-                            .max(1e-12);
-                        let pct = |d: std::time::Duration| 100.0 * d.as_secs_f64() / tot;
+                            + tm.other;
                         format!(
-                            "; last stage: neighbour search {:.1}%, detection {:.1}%, forces {:.1}%, integration {:.1}%, other {:.1}%; contacts/block {:.2}",
-                            pct(tm.neighbour_search),
-                            pct(tm.detection),
-                            pct(tm.forces),
-                            pct(tm.integration),
-                            pct(tm.other),
+                            "; last stage: {}; contacts/block {:.2}",
+                            phase_split(&tm, tot.as_secs_f64()),
                             w.contact_count() as f64 / w.block_count().max(1) as f64
                         )
                     })
@@ -291,17 +298,11 @@ pub fn run(args: Args) -> anyhow::Result<i32> {
                 Ok((t.elapsed().as_secs_f64(), w.timings()))
             })?;
             let ps = (n as f64 * args.steps as f64) / secs;
-            let total = secs.max(1e-12);
-            let pct = |d: std::time::Duration| 100.0 * d.as_secs_f64() / total;
             println!(
-                "round {} threads {threads}: {ps:.0} particle-steps/s ({:.3} ms/step); neighbour search {:.1}%, detection {:.1}%, forces {:.1}%, integration {:.1}%, other {:.1}%; {} rebuilds; contacts/block {:.2}",
+                "round {} threads {threads}: {ps:.0} particle-steps/s ({:.3} ms/step); {}; {} rebuilds; contacts/block {:.2}",
                 round + 1,
                 1e3 * secs / args.steps as f64,
-                pct(timings.neighbour_search),
-                pct(timings.detection),
-                pct(timings.forces),
-                pct(timings.integration),
-                pct(timings.other),
+                phase_split(&timings, secs),
                 timings.rebuilds,
                 w.contact_count() as f64 / n.max(1) as f64
             );

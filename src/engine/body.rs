@@ -185,7 +185,7 @@ impl Block {
 
     /// Equivalent diameter (6V/π)^(1/3), the block's size for the overlap guard.
     pub fn size(&self) -> f64 {
-        (6.0 * self.volume / std::f64::consts::PI).cbrt()
+        equivalent_diameter(self.volume)
     }
 
     /// Kinetic energy ½mv² + ½ωᵀIω.
@@ -221,6 +221,11 @@ mod arc_shape {
     pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Arc<Polyhedron>, D::Error> {
         Polyhedron::deserialize(d).map(Arc::new)
     }
+}
+
+/// The diameter of the sphere of volume `v`: (6v/π)^(1/3).
+pub fn equivalent_diameter(v: f64) -> f64 {
+    (6.0 * v / std::f64::consts::PI).cbrt()
 }
 
 #[cfg(test)]

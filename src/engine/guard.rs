@@ -114,10 +114,8 @@ pub(super) fn check_overlap(
         {
             continue;
         }
-        let size = match s.b {
-            Other::Block(j) => a.size().min(bodies.blocks[j as usize].size()),
-            Other::Plane(_) => a.size(),
-        };
+        // The smaller block's size: the cube root is monotone, so it is the smaller volume's.
+        let size = super::body::equivalent_diameter(vol);
         let bname = || match s.b {
             Other::Block(j) => j.to_string(),
             Other::Plane(k) => format!("plane {k}"),
