@@ -166,6 +166,11 @@ APPARATUS = {
     "rest": None,
     # the seed of the particles' start points (a replicate is another seed; 3 = the quick decks)
     "seed": 3,
+    # the time step after compaction: None, the quick decks' CHNG TIMESTEP 0.1 (DT 1.50754e-5 s,
+    # K1 raised with it); or (SAFETY, NPOINTS, DT): DTBK sizes DT from the stones
+    # (docs/deck-format.md), DT being what it gives on this sample (from a run's log), which
+    # sets the shearing cycles
+    "dtbk": None,
 }
 
 # Top of the lower box's rim and the ring's bottom below its centroid (libraries/shearbox.lib).
@@ -188,7 +193,14 @@ def lab_deck(kpa, name, genb, pts, a):
                         "// upper ring over the lower box (%.4g mm gap), held: x, y, z locked" % (a["gap"] * 1e3))
     mus = (a["steel_friction"], a["steel_friction"], a["plate_friction"])
     chng = "".join("CHNG\nCONTACTPROP %d 0 2.0e7 1.0e7 %.6g\n" % (m, mu) for m, mu in zip((1, 2, 3), mus))
-    text = text.replace("CHNG\nTIMESTEP 0.1\n", chng + "CHNG\nTIMESTEP 0.1\n")
+    if a["dtbk"] is None:
+        step = "CHNG\nTIMESTEP 0.1\n"
+        dt = 1.50754e-5
+    else:
+        safety, npoints, dt = a["dtbk"]
+        step = ("// DT from the stones (DTBK SAFETY NPOINTS), not a 45 mm cube; the log gives the DT\n"
+                "DTBK\n%g %g\n" % (safety, npoints))
+    text = text.replace("CHNG\nTIMESTEP 0.1\n", chng + step)
     plate_bcs = "3 1 0 0 1 0 0 0 0 1 0 1 0 1 0 0 0 13 1 2 0 0 -1 %d 0.5 0.09" % (kpa * 1000)
     if a["tilt_plate"]:
         text = text.replace(plate_bcs, "4 1 0 0 1 0 0 0 0 1 0 1 0 1 0 0 0 13 1 2 0 0 -1 %d 0.5 0.09 14 0 -1 0 0 1" % (kpa * 1000))
@@ -207,8 +219,8 @@ def lab_deck(kpa, name, genb, pts, a):
             % (r["gldgrt"], r["gldgrt"], r["cycles"], r["cycles"], r["cycles"], r["ufr"], r["ke"]))
         ncmd += 3
     v, d = a["shear_speed"], a["travel"]
-    # DT after CHNG TIMESTEP 0.1 (from a run: 1.50754e-5 s); 400 cycles of rest at the end
-    steps = int(d / v / 1.50754e-5) + 400
+    # DT after CHNG TIMESTEP 0.1 (from a run: 1.50754e-5 s) or DTBK; 400 cycles of rest at the end
+    steps = int(d / v / dt) + 400
     old_mblk = "MBLK\n1\n// master 0 (lower box): y, z locked; x moved by 25 mm at 0.1 m/s\n1 0 3 1 0 1 0 1 0 0 0 1 0 2 0 0 1 0 0 1 0 0 1 0 0 0.025 0.1\nRUNN\n17000 500 17000 17000\n"
     assert old_mblk in text
     mblk = "MBLK\n%d\n// master 0 (lower box): y, z locked; x moved by %.4g mm at %.4g m/s\n1 0 3 1 0 1 0 1 0 0 0 1 0 2 0 0 1 0 0 1 0 0 1 0 0 %.6g %.6g\n" % (

@@ -1235,3 +1235,48 @@ fn mechanism_commands_valid_and_malformed() {
     let two = format!("3\n{INIT2}HRTZ\n1\n0 1 0\nPLST\n1\n1 0 2\n");
     err_at(&two, Dialect::Auto, 21, 1, "PLST", "mat1 mat2");
 }
+
+// ----- DTBK (bloks3d extension) -------------------------------------------------------------
+
+/// DTBK reads `SAFETY NPOINTS` on its own line; SAFETY outside (0, 1], NPOINTS below 1 and a
+/// DTBK before any block are errors naming the field, with line and column (deck-format.md).
+#[test]
+fn dtbk_valid_and_malformed() {
+    let base = format!("{INIT2}GENB\nLIBRARY\n2\n0\n0.2 0.2 0.2\n0.3 0.3 0.3\n");
+    let c = ok(&format!("3\n{base}DTBK\n0.5 2\n"));
+    let d: &bloks3d::commands::dtbk::Dtbk = first(&c);
+    assert_eq!((d.safety.value, d.points.value), (0.5, 2.0));
+    err_at(
+        &format!("3\n{base}DTBK\n1.5 2\n"),
+        Dialect::Auto,
+        23,
+        1,
+        "DTBK",
+        "SAFETY",
+    );
+    err_at(
+        &format!("3\n{base}DTBK\n0.5 0.5\n"),
+        Dialect::Auto,
+        23,
+        5,
+        "DTBK",
+        "NPOINTS",
+    );
+    err_at(
+        &format!("3\n{base}DTBK\n0.5\nZVEL\n"),
+        Dialect::Auto,
+        24,
+        1,
+        "DTBK",
+        "NPOINTS",
+    );
+    let h = err_at(
+        &format!("2\n{INIT2}DTBK\n0.5 2\n"),
+        Dialect::Auto,
+        16,
+        1,
+        "DTBK",
+        "order",
+    );
+    assert!(h.contains("before any block"), "{h}");
+}

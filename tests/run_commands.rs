@@ -656,3 +656,30 @@ fn rest_runs_until_at_rest_or_fails() {
         "{msg}"
     );
 }
+
+/// DTBK (a bloks3d extension, deck-format.md): after the blocks, DT is the engine's
+/// block-sized step, logged with the old DT, and the run goes on at it. The 50 mm cube weighs
+/// more than the 30 mm BSIZMN cube, but pushed at a corner it responds with m/5.5, on four
+/// points of kn + K1 and at SAFETY 0.5: DT falls to 0.46 of the BSIZMN step.
+#[test]
+fn dtbk_sets_the_block_sized_step_and_logs_it() {
+    let r = run(&[
+        c(INIT),
+        c("ABND\n1\n0 0.5 0.5 0.1 0 0 1 0\n"),
+        cubes(0.025, &[(0.5, 0.5, 0.127)]),
+        c("DTBK\n0.5 4\n"),
+        c("RUNN\n100 100 100 100\n"),
+    ]);
+    let w = r.s.world.as_ref().unwrap();
+    let log = std::fs::read_to_string(r.dir.path().join("out/run.log")).unwrap();
+    let line = log
+        .lines()
+        .find(|l| l.contains("DTBK: DT = "))
+        .unwrap_or_else(|| panic!("{log}"));
+    eprintln!("{line}");
+    let init_dt = 0.15 * 2.0 * (26000.0 / 9.81 * 0.03f64.powi(3) / 2.0e7).sqrt();
+    assert!(line.contains(&format!("was {init_dt:e} s")), "{line}");
+    assert!(line.contains(&format!("DT = {:e} s", w.dt())), "{line}");
+    assert!(w.dt() < 0.5 * init_dt, "{} against {init_dt}", w.dt());
+    assert!((w.time() - 100.0 * w.dt()).abs() < 1e-15);
+}

@@ -4,11 +4,13 @@
 
 use super::body::Other;
 use super::error::EngineError;
+use super::guard::eccentric_mass;
 use super::mech::{BreakState, BreakTables, Breakage, Hertz, MechState, MechTables, Plastic, Wear};
 #[cfg(any(test, feature = "testkit"))]
 use super::params::LawKind;
 use super::params::{
-    ContactSpec, Material, MaterialSpec, PairProps, PairTable, contact_tolerance, time_step,
+    ContactSpec, Material, MaterialSpec, PairProps, PairTable, contact_tolerance, critical_step,
+    point_stiffness, time_step,
 };
 use super::plane::PlaneBc;
 use super::world::{ForceReplace, HarmonicForce, ScheduledLoad, World};
@@ -239,6 +241,72 @@ impl World {
         self.contacts.rebuild = true;
         self.energy.reset();
         Ok(nb)
+    }
+
+    /// DTBK (deck-format.md DTBK, engine.md §4.1): DT from the blocks themselves instead of a
+    /// cube of BSIZMN. The stiffest contact a free block can make is `points` points of the
+    /// stiffest pair of its material ([`point_stiffness`]; or the pair's ks if larger) with a
+    /// dashpot AA3 at each point, and the lightest response is two blocks of the smallest
+    /// eccentric effective mass m_e = 1/(1/m + r²/I_min) ([`eccentric_mass`], a point at the
+    /// bounding radius) pushing on each other, m_e/2. DT = `safety` × [`critical_step`] of that
+    /// oscillator; AA1, AA2 follow the new DT (as CHNG TIMESTEP does, with ρmin); FRAC, K1,
+    /// TOLCTC and AA3, AA4 are unchanged. Blocks added later (GENB, CBLK, fragments) are not
+    /// seen: run DTBK after the last of them. Fails with no free individual block.
+    pub fn set_time_step_from_blocks(
+        &mut self,
+        safety: f64,
+        points: f64,
+    ) -> Result<BlockTimeStep, EngineError> {
+        let init = &self.model.params.init;
+        let props = &self.model.pairs.props;
+        let nmat = self.model.materials.len();
+        let mut lightest: Option<(usize, f64)> = None;
+        let mut k_point: f64 = 0.0;
+        let mut k_shear: f64 = 0.0;
+        let mut seen = vec![false; nmat];
+        for (i, b) in self.bodies.blocks.iter().enumerate() {
+            if !b.alive || b.fixed || b.master.is_some() {
+                continue;
+            }
+            let me = eccentric_mass(b.mass, b.moments.min(), b.radius);
+            if lightest.is_none_or(|(_, m)| me < m) {
+                lightest = Some((i, me));
+            }
+            if !seen[b.material] {
+                seen[b.material] = true;
+                for j in 0..nmat {
+                    let p = &props[PairTable::index(b.material, j)];
+                    k_point = k_point.max(point_stiffness(p, init));
+                    k_shear = k_shear.max(p.ks);
+                }
+            }
+        }
+        let (block, m_e) = lightest.ok_or_else(|| {
+            EngineError::Setup(
+                "DTBK needs at least one free individual block to size the time step from"
+                    .to_string(),
+            )
+        })?;
+        let stiffness = (points * k_point).max(k_shear);
+        let dashpot = points * self.model.params.consts.aa3;
+        let m_pair = 0.5 * m_e;
+        let dt = safety * critical_step(m_pair, stiffness, dashpot);
+        let (rho_min, kn00) = (self.model.min_density(), props[0].kn);
+        let (a1, a2) = super::params::global_damping(init, rho_min, kn00, dt);
+        let c = &mut self.model.params.consts;
+        let old_dt = c.dt;
+        c.dt = dt;
+        c.aa1 = a1;
+        c.aa2 = a2;
+        self.energy.reset();
+        Ok(BlockTimeStep {
+            dt,
+            old_dt,
+            block,
+            eccentric_mass: m_e,
+            stiffness,
+            damping_ratio: dashpot / (2.0 * (stiffness * m_pair).sqrt()),
+        })
     }
 
     /// CHNG EDISSIPATION: POWER2 (K1 of every pair recomputed with it).
@@ -489,4 +557,21 @@ impl World {
     pub fn break_state(&self) -> &BreakState {
         &self.brk
     }
+}
+
+/// What DTBK found ([`World::set_time_step_from_blocks`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BlockTimeStep {
+    /// The new DT (s).
+    pub dt: f64,
+    /// DT before (s).
+    pub old_dt: f64,
+    /// The block of the smallest eccentric effective mass.
+    pub block: usize,
+    /// Its eccentric effective mass m_e (kg); the pair's mass is m_e/2.
+    pub eccentric_mass: f64,
+    /// The contact stiffness the step is sized for: points × the stiffest point (N/m).
+    pub stiffness: f64,
+    /// The damping ratio ζ of that contact's dashpots.
+    pub damping_ratio: f64,
 }

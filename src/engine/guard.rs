@@ -47,7 +47,7 @@ fn dt_cause(model: &Model, bodies: &Bodies) -> String {
         .map(|b| eccentric_mass(b.mass, b.moments.min(), b.radius))
         .fold(f64::INFINITY, f64::min);
     format!(
-        "time step DT = {:.3e} s against √(m/Kn) = {:.3e} s (lightest block {:.3e} kg, stiffest pair Kn = {:.3e} N/m) and √(m_e/Kn) = {:.3e} s for a contact at a block's bounding radius (eccentric effective mass m_e = {:.3e} kg, 1/m_e = 1/m + r²/I_min); a stable explicit step needs DT well below 2√(m_e/Kn) divided by √(points in contact)",
+        "time step DT = {:.3e} s against √(m/Kn) = {:.3e} s (lightest block {:.3e} kg, stiffest pair Kn = {:.3e} N/m) and √(m_e/Kn) = {:.3e} s for a contact at a block's bounding radius (eccentric effective mass m_e = {:.3e} kg, 1/m_e = 1/m + r²/I_min); a stable explicit step needs DT well below 2√(m_e/Kn) divided by √(points in contact); the deck command DTBK sizes DT from the blocks themselves (docs/deck-format.md)",
         model.params.consts.dt,
         (m / kn).sqrt(),
         m,

@@ -231,6 +231,41 @@ pub fn time_step(frac: f64, rho: f64, bsizmn: f64, kn: f64) -> f64 {
     frac * 2.0 * (rho * bsizmn.powi(3) / kn).sqrt()
 }
 
+/// The largest stable step of the engine's explicit scheme for one mass `m` on a spring `k`
+/// with a dashpot `c` (engine.md §4.1, DTBK). The velocity is updated from the force at the
+/// present position and the dashpot at the last half-step velocity, then the position from the
+/// new velocity; that recurrence has the characteristic matrix [[1−a, 1−b], [−a, 1−b]] with
+/// a = k·DT²/m, b = c·DT/m, stable while a ≤ 4 − 2b, that is
+/// ω·DT ≤ 2(√(1 + ζ²) − ζ), ω = √(k/m), ζ = c / (2√(k·m)) (Belytschko's limit for central
+/// differences with damping). Returns that DT.
+///
+/// The law caps each point's dashpot at 0.9·Fn (engine.md §4.7), and the cap bounds what an
+/// over-critical dashpot can do: the capped, one-sided recurrence stays stable up to
+/// ω·DT ≈ 1.13 however large ζ is (the test scans ζ up to 100), which is the linear limit at
+/// ζ = [`CAPPED_ZETA`]; so ζ enters as min(ζ, [`CAPPED_ZETA`]).
+pub fn critical_step(m: f64, k: f64, c: f64) -> f64 {
+    let omega = (k / m).sqrt();
+    let zeta = (c / (2.0 * (k * m).sqrt())).min(CAPPED_ZETA);
+    2.0 * ((1.0 + zeta * zeta).sqrt() - zeta) / omega
+}
+
+/// The damping ratio beyond which the 0.9·Fn cap of the dashpot, not ζ, sets the stable step
+/// ([`critical_step`]): the linear limit there, 2(√(1 + 0.62²) − 0.62) = 1.113, lies below the
+/// capped scheme's 1.126 at large ζ.
+pub const CAPPED_ZETA: f64 = 0.62;
+
+/// The normal stiffness of one contact point in the linear law, Fn = kn·d + K1·d^POWER2
+/// (engine.md §4.7), as the tangent at the overlap K1 is scaled for, d = 0.1·BSIZAV
+/// (engine.md §4.1): kn + POWER2·K1·(0.1·BSIZAV)^(POWER2−1). With POWER2 = 1 it is kn + K1 at
+/// any overlap.
+pub fn point_stiffness(p: &PairProps, init: &InitParams) -> f64 {
+    if init.power2 == 1.0 {
+        p.kn + p.k1
+    } else {
+        p.kn + init.power2 * p.k1 * (0.1 * init.bsizav).powf(init.power2 - 1.0)
+    }
+}
+
 /// The contact tolerance TOLCTC = 0.4·FRAC·ESIZMN (engine.md §4.1).
 pub fn contact_tolerance(frac: f64, esizmn: f64) -> f64 {
     0.4 * frac * esizmn
@@ -349,5 +384,91 @@ mod tests {
         assert!((c.tolctc - 0.4 * 0.1 * 0.01).abs() < 1e-18);
         assert_eq!(c.elim_min, Vec3::new(0.05, 0.05, 0.05));
         assert!((c.elim_max.x - 0.95).abs() < 1e-15);
+    }
+
+    /// The contact of engine.md §4.7 as a scalar recurrence, stepped as the engine steps it: a
+    /// mass pressed into a one-sided spring by a constant load, the dashpot from the last
+    /// half-step velocity capped at 0.9·Fn. Returns whether the amplitude stays bounded.
+    fn capped_contact_is_stable(omega_dt: f64, zeta: f64) -> bool {
+        let (m, k): (f64, f64) = (1.0, 1.0);
+        let c = 2.0 * zeta * (k * m).sqrt();
+        let dt = omega_dt;
+        let load = 1.0;
+        let (mut x, mut v) = (1.01 * load / k, 0.0);
+        for _ in 0..40_000 {
+            let fs = if x > 0.0 { k * x } else { 0.0 };
+            let dash = (c * v).clamp(-0.9 * fs, 0.9 * fs);
+            let f = if x > 0.0 { (fs + dash).max(0.0) } else { 0.0 };
+            v += dt * (load - f) / m;
+            x += dt * v;
+            if x.abs() > 100.0 {
+                return false;
+            }
+        }
+        true
+    }
+
+    /// critical_step is the linear limit ω·DT = 2(√(1 + ζ²) − ζ) of central differences with a
+    /// dashpot (Belytschko's bound), checked against the engine's own contact recurrence: at
+    /// 0.99 of it the contact is stable for every ζ up to 100 (the 0.9·Fn cap holds the
+    /// over-critical dashpots), and for light damping the bound is sharp (unstable 5% above).
+    #[test]
+    fn critical_step_bounds_the_capped_contact_recurrence() {
+        let (m, k): (f64, f64) = (1.0, 1.0);
+        assert!((critical_step(m, k, 0.0) - 2.0).abs() < 1e-15);
+        let zeta_c = |z: f64| 2.0 * z * (k * m).sqrt();
+        let want = 2.0 * ((1.0f64 + 0.04).sqrt() - 0.2);
+        assert!((critical_step(m, k, zeta_c(0.2)) - want).abs() < 1e-15);
+        // Over the cap ζ no longer matters.
+        assert_eq!(
+            critical_step(m, k, zeta_c(5.0)),
+            critical_step(m, k, zeta_c(CAPPED_ZETA))
+        );
+        for z in [
+            0.0, 0.05, 0.1, 0.2, 0.3, 0.5, 0.62, 0.7, 1.0, 1.5, 2.27, 5.0, 10.0, 100.0,
+        ] {
+            let dt = critical_step(m, k, zeta_c(z));
+            assert!(
+                capped_contact_is_stable(0.99 * dt, z),
+                "ζ = {z}: unstable at 0.99 DT"
+            );
+            if z <= 0.1 {
+                assert!(
+                    !capped_contact_is_stable(1.05 * dt, z),
+                    "ζ = {z}: bound not sharp"
+                );
+            }
+        }
+        // The time step scales as √(m/k).
+        let r = critical_step(4.0, 1.0, 0.0) / critical_step(1.0, 1.0, 0.0);
+        assert!((r - 2.0).abs() < 1e-15);
+    }
+
+    /// point_stiffness: kn + K1 for POWER2 = 1; the tangent of K1·d^p at 0.1·BSIZAV otherwise.
+    #[test]
+    fn point_stiffness_is_the_tangent_of_the_law() {
+        let mut init = InitParams {
+            gravity: Vec3::new(0.0, 0.0, -9.81),
+            esizmn: 0.03,
+            esizmx: 0.045,
+            bsizmn: 0.03,
+            bsizav: 0.04,
+            ctdgrt: 0.2,
+            gldgrt: 0.0,
+            frac: 0.15,
+            power2: 1.0,
+            cells: [4, 4, 4],
+            bsize: 0.1,
+        };
+        let spec = ContactSpec::new(2e7, 1e7, 0.6);
+        let p = PairProps::new(&spec, &init);
+        assert!((point_stiffness(&p, &init) - 2e7 * (1.0 + 0.1 / 0.15)).abs() < 1e-6);
+        init.power2 = 1.5;
+        let p = PairProps::new(&spec, &init);
+        let d = 0.1 * init.bsizav;
+        let h = 1e-9;
+        let f = |d: f64| p.kn * d + p.k1 * d.powf(1.5);
+        let tangent = (f(d + h) - f(d - h)) / (2.0 * h);
+        assert!((point_stiffness(&p, &init) - tangent).abs() / tangent < 1e-6);
     }
 }
