@@ -211,12 +211,22 @@ def lab_deck(kpa, name, genb, pts, a):
         r = a["rest"]
         old_load = "RUNN\n7000 500 7000 7000\nMBLK\n"
         assert old_load in text
-        text = text.replace(old_load,
-            "RUNN\n2000 500 2000 2000\n"
-            "// the plate has reached the load; rest under it, damped (GLDGRT %g), then undamped\n"
-            "// REST NCYCLE_MAX NPRINT NPLOT NRESTART UFR_MAX KE_MAX\n"
-            "CHNG\nGLDGRT %g\nREST\n%d 500 %d %d %g %g\nCHNG\nGLDGRT 0.0\nMBLK\n"
-            % (r["gldgrt"], r["gldgrt"], r["cycles"], r["cycles"], r["cycles"], r["ufr"], r["ke"]))
+        if r.get("local_damping") is not None:
+            # local damping (LDMP) while at rest is reached, off again for shearing
+            text = text.replace(old_load,
+                "RUNN\n2000 500 2000 2000\n"
+                "// the plate has reached the load; rest under it with the stones' local damping\n"
+                "// (LDMP ALPHA %g), switched off again for shearing\n"
+                "// REST NCYCLE_MAX NPRINT NPLOT NRESTART UFR_MAX KE_MAX\n"
+                "LDMP\n%g\nREST\n%d 500 %d %d %g %g\nLDMP\n0\nMBLK\n"
+                % (r["local_damping"], r["local_damping"], r["cycles"], r["cycles"], r["cycles"], r["ufr"], r["ke"]))
+        else:
+            text = text.replace(old_load,
+                "RUNN\n2000 500 2000 2000\n"
+                "// the plate has reached the load; rest under it, damped (GLDGRT %g), then undamped\n"
+                "// REST NCYCLE_MAX NPRINT NPLOT NRESTART UFR_MAX KE_MAX\n"
+                "CHNG\nGLDGRT %g\nREST\n%d 500 %d %d %g %g\nCHNG\nGLDGRT 0.0\nMBLK\n"
+                % (r["gldgrt"], r["gldgrt"], r["cycles"], r["cycles"], r["cycles"], r["ufr"], r["ke"]))
         ncmd += 3
     v, d = a["shear_speed"], a["travel"]
     # DT after CHNG TIMESTEP 0.1 (from a run: 1.50754e-5 s) or DTBK; 400 cycles of rest at the end

@@ -148,8 +148,8 @@ fn format_version_1_restart_loads() {
     let p = root().join("tests/data/restart-v1/dropq_0");
     let (h, payload): (_, bloks3d::commands::session::RestartPayload) =
         restart::read(&p).expect("version-1 restart loads");
-    // This build writes version 5 and still reads version 1.
-    assert_eq!(restart::FORMAT_VERSION, 5);
+    // This build writes version 6 and still reads version 1.
+    assert_eq!(restart::FORMAT_VERSION, 6);
     assert!(restart::READS_VERSIONS.contains(&1));
     let w = payload.world.expect("a world");
     assert_eq!(h.blocks, w.block_count());
@@ -414,9 +414,8 @@ fn resume_inside_a_print_interval_writes_the_same_force_means() {
     );
 }
 
-/// The frozen restart of this format version (`tests/data/restart-v5/frozen_40`, the
-/// version-4 payload under a version-5 header: two cubes on a
-/// floor inside a RUNN, with pending AFDM and AHFDM requests, live contacts, the model
+/// The frozen restart of this format version (`tests/data/restart-v6/frozen_40`: two cubes on a
+/// floor inside a RUNN, with the blocks' local damping on (LDMP), with pending AFDM and AHFDM requests, live contacts, the model
 /// extensions on (PLST and WEAR state on the cube–floor contacts) and breakable stones (BRKG;
 /// the stones' strengths drawn, the break still to come). Decoding it and encoding it again must
 /// give the file byte for byte: any change of the payload layout (a field added, moved or
@@ -426,7 +425,7 @@ fn resume_inside_a_print_interval_writes_the_same_force_means() {
 #[test]
 fn frozen_restart_encodes_back_byte_for_byte() {
     use bloks3d::commands::session::RestartPayload;
-    let p = root().join("tests/data/restart-v5/frozen_40");
+    let p = root().join("tests/data/restart-v6/frozen_40");
     let bytes = std::fs::read(&p).expect("fixture");
     assert_eq!(
         restart::file_version(&p).expect("version"),
@@ -444,6 +443,11 @@ fn frozen_restart_encodes_back_byte_for_byte() {
     assert!(w.breakage().any(), "the fixture has breakage");
     assert!(w.break_state().strength.iter().any(|s| s.is_some()));
     assert_eq!(w.break_state().breaks, 0);
+    assert_eq!(
+        w.local_damping(),
+        0.05,
+        "the fixture has local damping (LDMP)"
+    );
     assert_eq!(h.state_hash, w.state_hash_hex());
     assert!(h.deck_abs_path.ends_with("frozen.deck") && !h.run_dir.is_empty());
     let again = restart::encode(&p, &h, &payload).expect("encode");
@@ -452,6 +456,21 @@ fn frozen_restart_encodes_back_byte_for_byte() {
         "the restart payload encoding changed: raise restart::FORMAT_VERSION, keep reading the \
          old version, and freeze a new fixture"
     );
+}
+
+/// The frozen restart of format version 5 (before LDMP) still reads, with local damping off,
+/// its mechanisms and breakage, and the state hash it was written with.
+#[test]
+fn format_version_5_restart_reads_without_local_damping() {
+    use bloks3d::commands::session::RestartPayload;
+    let p = root().join("tests/data/restart-v5/frozen_40");
+    assert_eq!(restart::file_version(&p).expect("version"), 5);
+    assert!(restart::READS_VERSIONS.contains(&5));
+    let (h, payload): (_, RestartPayload) = restart::read(&p).expect("version 5 reads");
+    let w = payload.world.as_ref().expect("a world");
+    assert_eq!(w.local_damping(), 0.0);
+    assert!(w.mechanisms().any() && w.breakage().any());
+    assert_eq!(h.state_hash, w.state_hash_hex());
 }
 
 /// Issue 18 point 15: the frozen restart of format version 4 (before the header recorded the

@@ -39,7 +39,7 @@ macro_rules! commands {
 
 commands!(
     cnfg, init, rrst, wrst, genb, genm, chng, zvel, runn, abnd, ebnd, mbnd, mblk, cblk, amat, afrc,
-    ehbk, skct, ebkr, cmbc, otpc, otsc, afdm, ahfdm, hrtz, wear, plst, brkg, rest, dtbk;
+    ehbk, skct, ebkr, cmbc, otpc, otsc, afdm, ahfdm, hrtz, wear, plst, brkg, rest, dtbk, ldmp;
     refused: WSNG, MBLKD, RUNSTATIC, RUNDYNAMIC, APIDCF, ACPM
 );
 

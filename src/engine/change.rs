@@ -309,6 +309,24 @@ impl World {
         })
     }
 
+    /// LDMP (deck-format.md LDMP, engine.md §4.3): local damping α of the free individual
+    /// blocks from the next cycle on (0 switches it off). Fails unless 0 ≤ α < 1.
+    pub fn set_local_damping(&mut self, alpha: f64) -> Result<(), EngineError> {
+        if !(0.0..1.0).contains(&alpha) {
+            return Err(EngineError::Setup(format!(
+                "local damping alpha must be in [0, 1), found {alpha}"
+            )));
+        }
+        self.model.local_damping = super::params::LocalDamping { alpha };
+        self.energy.reset();
+        Ok(())
+    }
+
+    /// The local damping of the blocks (LDMP).
+    pub fn local_damping(&self) -> f64 {
+        self.model.local_damping.alpha
+    }
+
     /// CHNG EDISSIPATION: POWER2 (K1 of every pair recomputed with it).
     pub fn set_power2(&mut self, p: f64) {
         self.model.params.init.power2 = p;

@@ -31,6 +31,24 @@ pub struct StepConstants {
     pub halve: bool,
     /// CNFG PROBLEMDIMENSION 2D (engine.md §4.8): y motion and x/z rotation are zeroed.
     pub two_d: bool,
+    /// Local damping α of the individual blocks (LDMP; 0: off).
+    pub local_damping: f64,
+}
+
+/// Local damping (LDMP, engine.md §4.3): each component of the resultant loses α times its
+/// magnitude against the direction of the half-step velocity in that component,
+/// F_i − α·|F_i|·sign(v_i); a component at rest (v_i = 0) is left alone.
+fn locally_damped(f: Vec3, v: &Vec3, alpha: f64) -> Vec3 {
+    let damp = |f: f64, v: f64| {
+        if v > 0.0 {
+            f - alpha * f.abs()
+        } else if v < 0.0 {
+            f + alpha * f.abs()
+        } else {
+            f
+        }
+    };
+    Vec3::new(damp(f.x, v.x), damp(f.y, v.y), damp(f.z, v.z))
 }
 
 /// Advances one free rigid block by one step from its constant and contact loads, updates its
@@ -46,6 +64,10 @@ pub fn integrate_block(b: &mut Block, k: &StepConstants) {
         b.velocity.y = 0.0;
         b.angular_velocity.x = 0.0;
         b.angular_velocity.z = 0.0;
+    }
+    if k.local_damping > 0.0 {
+        f = locally_damped(f, &b.velocity, k.local_damping);
+        t = locally_damped(t, &b.angular_velocity, k.local_damping);
     }
     let (v, w, dtheta) = advance(
         b.velocity,

@@ -65,8 +65,8 @@ pub use law::{ContactLaw, PointForce};
 pub use master::{Master, MasterControl};
 pub use master_bc::{MasterReport, MasterSlaves, MasterSpec, slave_spec};
 pub use params::{
-    Constants, ContactSpec, GuardParams, InitParams, LawKind, Material, MaterialSpec, PairProps,
-    PairTable, Params,
+    Constants, ContactSpec, GuardParams, InitParams, LawKind, LocalDamping, Material, MaterialSpec,
+    PairProps, PairTable, Params,
 };
 pub use plane::{Plane, PlaneBc, PlaneMotionKind};
 pub use world::{

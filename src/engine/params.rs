@@ -75,6 +75,19 @@ pub struct Model {
     pub mech: super::mech::MechTables,
     /// Breakable stones per material (BRKG; mech.rs, breakage.rs).
     pub brk: super::mech::BreakTables,
+    /// Local (non-viscous) damping of the free individual blocks (LDMP; integrate.rs).
+    pub local_damping: LocalDamping,
+}
+
+/// Local damping (LDMP, a bloks3d extension; engine.md §4.3): each component of a free
+/// individual block's resultant force and moment is reduced by α times its magnitude against
+/// the direction of the block's velocity in that component, F_i − α·|F_i|·sign(v_i) (Cundall's
+/// local damping). It removes energy only where the block moves, whatever the frequency, and
+/// vanishes at equilibrium; off (α = 0) unless a deck switches it on.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct LocalDamping {
+    /// α, 0 ≤ α < 1.
+    pub alpha: f64,
 }
 
 impl Model {

@@ -17,8 +17,8 @@ use super::master::Master;
 use super::master::MasterControl;
 use super::mech::{BreakState, BreakTables, MechState, MechTables, SlotMech};
 use super::params::{
-    Constants, ContactSpec, InitParams, LawKind, Material, MaterialSpec, Model, PairProps,
-    PairTable, Params,
+    Constants, ContactSpec, InitParams, LawKind, LocalDamping, Material, MaterialSpec, Model,
+    PairProps, PairTable, Params,
 };
 use super::plane::{Plane, PlaneBc};
 use crate::contact::CpMethod;
@@ -292,7 +292,17 @@ impl World {
     /// when the world has no mechanism state (see [`World::state_hash`]).
     pub(super) fn hashed_bytes(&self) -> Vec<u8> {
         let cfg = bincode::config::standard();
-        let r = if !self.brk_is_empty() {
+        let r = if self.model.local_damping != LocalDamping::default() {
+            bincode::serde::encode_to_vec(
+                (
+                    self.layout_base(),
+                    self.layout_mech(),
+                    self.layout_brk(),
+                    self.model.local_damping,
+                ),
+                cfg,
+            )
+        } else if !self.brk_is_empty() {
             bincode::serde::encode_to_vec(
                 (self.layout_base(), self.layout_mech(), self.layout_brk()),
                 cfg,
@@ -308,10 +318,17 @@ impl World {
 }
 
 impl Serialize for World {
-    /// Format version 4: the version-2 fields, then the mechanisms (version 3), then breakage
-    /// (a tuple in bincode is its parts one after the other).
+    /// Format version 6: the version-2 fields, then the mechanisms (version 3), then breakage
+    /// (version 4), then local damping (version 6; a tuple in bincode is its parts one after the
+    /// other).
     fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        (self.layout_base(), self.layout_mech(), self.layout_brk()).serialize(s)
+        (
+            self.layout_base(),
+            self.layout_mech(),
+            self.layout_brk(),
+            self.model.local_damping,
+        )
+            .serialize(s)
     }
 }
 
@@ -321,16 +338,20 @@ impl<'de> Deserialize<'de> for World {
     /// version 3 files no breakage.
     fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<World, D::Error> {
         let version = crate::io::restart::decoding_version();
-        let (r, m, k) = if version >= 4 {
-            <(WorldRepr, MechRepr, BreakRepr)>::deserialize(d)?
+        let (r, m, k, ld) = if version >= 6 {
+            <(WorldRepr, MechRepr, BreakRepr, LocalDamping)>::deserialize(d)?
+        } else if version >= 4 {
+            let (r, m, k) = <(WorldRepr, MechRepr, BreakRepr)>::deserialize(d)?;
+            (r, m, k, LocalDamping::default())
         } else if version == 3 {
             let (r, m) = <(WorldRepr, MechRepr)>::deserialize(d)?;
-            (r, m, BreakRepr::default())
+            (r, m, BreakRepr::default(), LocalDamping::default())
         } else {
             (
                 WorldRepr::deserialize(d)?,
                 MechRepr::default(),
                 BreakRepr::default(),
+                LocalDamping::default(),
             )
         };
         let mut slots = r.slots;
@@ -353,6 +374,7 @@ impl<'de> Deserialize<'de> for World {
                 pairs: r.pairs,
                 mech: m.tables,
                 brk: k.tables,
+                local_damping: ld,
             },
             bodies: Bodies {
                 blocks: r.blocks,
@@ -445,6 +467,7 @@ impl World {
                 pairs: table,
                 mech: MechTables::default(),
                 brk: BreakTables::default(),
+                local_damping: LocalDamping::default(),
             },
             bodies: Bodies::default(),
             contacts: Contacts {

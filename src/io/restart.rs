@@ -45,9 +45,12 @@ pub const MAGIC: &[u8; 8] = b"BLOKS3DR";
 /// folder ([`RestartHeader::deck_abs_path`], [`RestartHeader::run_dir`]), so that a resume
 /// from another folder finds the deck, the run folder and the library; the payload is the
 /// version-4 one. An older header reads with both empty.
-pub const FORMAT_VERSION: u32 = 5;
+///
+/// Version 6 (issue 15, LDMP) appends to the world the local damping of the blocks
+/// (`engine::LocalDamping`, α); an older payload reads with it off.
+pub const FORMAT_VERSION: u32 = 6;
 /// The restart format versions this build reads.
-pub const READS_VERSIONS: [u32; 5] = [1, 2, 3, 4, 5];
+pub const READS_VERSIONS: [u32; 6] = [1, 2, 3, 4, 5, 6];
 
 thread_local! {
     static DECODING: std::cell::Cell<u32> = const { std::cell::Cell::new(FORMAT_VERSION) };
