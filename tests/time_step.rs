@@ -111,6 +111,11 @@ fn dtbk_of_a_cube_and_a_slab_is_the_hand_computed_step() {
         "DTBK {} against the BSIZMN step {old}",
         r.dt
     );
+    // Under local damping α the step is divided by √(1 + α) (LDMP stiffens the motion away
+    // from equilibrium to k(1 + α); engine.md §4.1).
+    w.set_local_damping(0.7).expect("ldmp");
+    let r2 = w.set_time_step_from_blocks(1.0, 4.0).expect("dtbk");
+    assert!((r2.dt * 1.7f64.sqrt() - r.dt).abs() / r.dt < 1e-12);
 }
 
 #[test]

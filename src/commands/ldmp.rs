@@ -33,7 +33,11 @@ impl Command for Ldmp {
         let what = if self.alpha.value == 0.0 {
             "off".to_string()
         } else {
-            format!("alpha = {}", self.alpha.value)
+            format!(
+                "alpha = {}; it lowers the stable time step by sqrt(1 + alpha) = {:.3} (a DTBK after this LDMP accounts for it)",
+                self.alpha.value,
+                (1.0 + self.alpha.value).sqrt()
+            )
         };
         s.log(
             "LDMP",

@@ -403,6 +403,11 @@ mod tests {
     /// mass pressed into a one-sided spring by a constant load, the dashpot from the last
     /// half-step velocity capped at 0.9·Fn. Returns whether the amplitude stays bounded.
     fn capped_contact_is_stable(omega_dt: f64, zeta: f64) -> bool {
+        damped_contact_is_stable(omega_dt, zeta, 0.0)
+    }
+
+    /// The same with local damping α (LDMP, integrate.rs) on the resultant.
+    fn damped_contact_is_stable(omega_dt: f64, zeta: f64, alpha: f64) -> bool {
         let (m, k): (f64, f64) = (1.0, 1.0);
         let c = 2.0 * zeta * (k * m).sqrt();
         let dt = omega_dt;
@@ -412,7 +417,13 @@ mod tests {
             let fs = if x > 0.0 { k * x } else { 0.0 };
             let dash = (c * v).clamp(-0.9 * fs, 0.9 * fs);
             let f = if x > 0.0 { (fs + dash).max(0.0) } else { 0.0 };
-            v += dt * (load - f) / m;
+            let mut r = load - f;
+            if v > 0.0 {
+                r -= alpha * r.abs();
+            } else if v < 0.0 {
+                r += alpha * r.abs();
+            }
+            v += dt * r / m;
             x += dt * v;
             if x.abs() > 100.0 {
                 return false;
@@ -449,6 +460,25 @@ mod tests {
                 assert!(
                     !capped_contact_is_stable(1.05 * dt, z),
                     "ζ = {z}: bound not sharp"
+                );
+            }
+        }
+        // Local damping α stiffens the motion away from equilibrium to k(1 + α): the step
+        // divided by √(1 + α) is stable (and sharp without dashpots).
+        for alpha in [0.3, 0.5, 0.7, 0.9] {
+            let s = 1.0 / (1.0f64 + alpha).sqrt();
+            for z in [0.0, 0.2, 0.62, 2.0, 10.0] {
+                let dt = s * critical_step(m, k, zeta_c(z));
+                assert!(
+                    damped_contact_is_stable(0.99 * dt, z, alpha),
+                    "α = {alpha}, ζ = {z}: unstable at 0.99 DT"
+                );
+            }
+            if alpha <= 0.7 {
+                let dt = s * critical_step(m, k, 0.0);
+                assert!(
+                    !damped_contact_is_stable(1.03 * dt, 0.0, alpha),
+                    "α = {alpha}"
                 );
             }
         }
