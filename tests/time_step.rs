@@ -54,15 +54,15 @@ fn add(w: &mut World, a: f64, b: f64, c: f64, at: Vec3) -> usize {
 
 /// The DTBK step by hand (engine.md §4.1): m_e = 1/(1/m + r²/I_min) with r the bounding
 /// radius, the pair mass m_e/2, n points of kn + K1 (K1 = 2·kn·0.05/FRAC at POWER2 1), the
-/// dashpot AA3 = CTDGRT·(2/ω₀)·kn per point (ω₀ = √(kn/(ρ·BSIZAV³))), ζ capped at 0.62, and
-/// ω·DT = 2(√(1 + ζ²) − ζ).
-fn dtbk_by_hand(m: f64, i_min: f64, r: f64, points: f64, safety: f64) -> f64 {
+/// dashpot AA3 = CTDGRT·(2/ω₀)·kn per point (ω₀ = √(kn/(ρ·BSIZAV³))), both times 1 + α under
+/// local damping α, and ω·DT = 2(√(1 + ζ²) − ζ).
+fn dtbk_by_hand(m: f64, i_min: f64, r: f64, points: f64, safety: f64, alpha: f64) -> f64 {
     let me = 1.0 / (1.0 / m + r * r / i_min);
     let mp = 0.5 * me;
-    let k = points * KN * (1.0 + 0.1 / 0.15);
+    let k = (1.0 + alpha) * points * KN * (1.0 + 0.1 / 0.15);
     let omega0 = (KN / (RHO * 0.0375f64.powi(3))).sqrt();
-    let c = points * 0.2 * 2.0 / omega0 * KN;
-    let zeta = (c / (2.0 * (k * mp).sqrt())).min(0.62);
+    let c = (1.0 + alpha) * points * 0.2 * 2.0 / omega0 * KN;
+    let zeta = c / (2.0 * (k * mp).sqrt());
     safety * 2.0 * ((1.0 + zeta * zeta).sqrt() - zeta) / (k / mp).sqrt()
 }
 
@@ -86,6 +86,7 @@ fn dtbk_of_a_cube_and_a_slab_is_the_hand_computed_step() {
         3f64.sqrt() / 2.0 * a + tol / 2.0,
         2.0,
         0.8,
+        0.0,
     );
     assert!((r.dt - want).abs() / want < 1e-12, "{} vs {want}", r.dt);
     assert_eq!(w.dt(), r.dt);
@@ -103,7 +104,7 @@ fn dtbk_of_a_cube_and_a_slab_is_the_hand_computed_step() {
     let m = RHO * 0.04 * 0.04 * 0.008;
     let i_min = m * (0.04f64.powi(2) + 0.008f64.powi(2)) / 12.0;
     let rad = (0.02f64.powi(2) * 2.0 + 0.004f64.powi(2)).sqrt() + tol / 2.0;
-    let want = dtbk_by_hand(m, i_min, rad, 4.0, 1.0);
+    let want = dtbk_by_hand(m, i_min, rad, 4.0, 1.0, 0.0);
     assert_eq!(r.block, i);
     assert!((r.dt - want).abs() / want < 1e-12, "{} vs {want}", r.dt);
     assert!(
@@ -111,11 +112,13 @@ fn dtbk_of_a_cube_and_a_slab_is_the_hand_computed_step() {
         "DTBK {} against the BSIZMN step {old}",
         r.dt
     );
-    // Under local damping α the step is divided by √(1 + α) (LDMP stiffens the motion away
-    // from equilibrium to k(1 + α); engine.md §4.1).
+    // Under local damping α the spring and the dashpot count 1 + α times (LDMP scales the
+    // resultant while a block moves away from equilibrium; engine.md §4.1).
     w.set_local_damping(0.7).expect("ldmp");
     let r2 = w.set_time_step_from_blocks(1.0, 4.0).expect("dtbk");
-    assert!((r2.dt * 1.7f64.sqrt() - r.dt).abs() / r.dt < 1e-12);
+    let want = dtbk_by_hand(m, i_min, rad, 4.0, 1.0, 0.7);
+    assert!((r2.dt - want).abs() / want < 1e-12, "{} vs {want}", r2.dt);
+    assert!(r2.dt < r.dt);
 }
 
 #[test]

@@ -34,9 +34,9 @@ impl Command for Ldmp {
             "off".to_string()
         } else {
             format!(
-                "alpha = {}; it lowers the stable time step by sqrt(1 + alpha) = {:.3} (a DTBK after this LDMP accounts for it)",
+                "alpha = {}; it makes spring and dashpot count {} times in the stable time step (a DTBK after this LDMP accounts for it)",
                 self.alpha.value,
-                (1.0 + self.alpha.value).sqrt()
+                1.0 + self.alpha.value
             )
         };
         s.log(

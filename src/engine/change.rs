@@ -249,8 +249,9 @@ impl World {
     /// dashpot AA3 at each point, and the lightest response is two blocks of the smallest
     /// eccentric effective mass m_e = 1/(1/m + r²/I_min) ([`eccentric_mass`], a point at the
     /// bounding radius) pushing on each other, m_e/2. DT = `safety` × [`critical_step`] of that
-    /// oscillator, divided by √(1 + α) with the blocks' local damping α (LDMP, which stiffens
-    /// the motion away from equilibrium to k(1 + α): put LDMP before DTBK); AA1, AA2 follow
+    /// oscillator, its stiffness and dashpot taken 1 + α times under the blocks' local damping α
+    /// (LDMP scales the resultant so while a block moves away from equilibrium: put LDMP before
+    /// DTBK); AA1, AA2 follow
     /// the new DT (as CHNG TIMESTEP does, with ρmin); FRAC, K1,
     /// TOLCTC and AA3, AA4 are unchanged. Blocks added later (GENB, CBLK, fragments) are not
     /// seen: run DTBK after the last of them. Fails with no free individual block.
@@ -292,9 +293,10 @@ impl World {
         let stiffness = (points * k_point).max(k_shear);
         let dashpot = points * self.model.params.consts.aa3;
         let m_pair = 0.5 * m_e;
-        // Local damping (LDMP) stiffens the motion away from equilibrium to k(1 + α).
-        let alpha = self.model.local_damping.alpha;
-        let dt = safety * critical_step(m_pair, stiffness, dashpot) / (1.0 + alpha).sqrt();
+        // Local damping (LDMP) scales the resultant, spring and dashpot, by 1 + α while a block
+        // moves away from equilibrium.
+        let f = 1.0 + self.model.local_damping.alpha;
+        let dt = safety * critical_step(m_pair, f * stiffness, f * dashpot);
         let (rho_min, kn00) = (self.model.min_density(), props[0].kn);
         let (a1, a2) = super::params::global_damping(init, rho_min, kn00, dt);
         let c = &mut self.model.params.consts;

@@ -244,28 +244,23 @@ pub fn time_step(frac: f64, rho: f64, bsizmn: f64, kn: f64) -> f64 {
     frac * 2.0 * (rho * bsizmn.powi(3) / kn).sqrt()
 }
 
-/// The largest stable step of the engine's explicit scheme for one mass `m` on a spring `k`
-/// with a dashpot `c` (engine.md §4.1, DTBK). The velocity is updated from the force at the
-/// present position and the dashpot at the last half-step velocity, then the position from the
-/// new velocity; that recurrence has the characteristic matrix [[1−a, 1−b], [−a, 1−b]] with
+/// The largest step at which the engine's explicit scheme brings one mass `m` on a spring `k`
+/// with a dashpot `c` to rest (engine.md §4.1, DTBK). The velocity is updated from the force at
+/// the present position and the dashpot at the last half-step velocity, then the position from
+/// the new velocity; that recurrence has the characteristic matrix [[1−a, 1−b], [−a, 1−b]] with
 /// a = k·DT²/m, b = c·DT/m, stable while a ≤ 4 − 2b, that is
 /// ω·DT ≤ 2(√(1 + ζ²) − ζ), ω = √(k/m), ζ = c / (2√(k·m)) (Belytschko's limit for central
 /// differences with damping). Returns that DT.
 ///
-/// The law caps each point's dashpot at 0.9·Fn (engine.md §4.7), and the cap bounds what an
-/// over-critical dashpot can do: the capped, one-sided recurrence stays stable up to
-/// ω·DT ≈ 1.13 however large ζ is (the test scans ζ up to 100), which is the linear limit at
-/// ζ = [`CAPPED_ZETA`]; so ζ enters as min(ζ, [`CAPPED_ZETA`]).
+/// The law caps each point's dashpot at 0.9·Fn (engine.md §4.7). Above this step the cap keeps
+/// an over-critical dashpot bounded, but not quiet: with b ≥ 2 the velocity changes sign every
+/// step and the force chatters by up to the load, for ever (the test shows it), so ζ enters
+/// uncapped.
 pub fn critical_step(m: f64, k: f64, c: f64) -> f64 {
     let omega = (k / m).sqrt();
-    let zeta = (c / (2.0 * (k * m).sqrt())).min(CAPPED_ZETA);
+    let zeta = c / (2.0 * (k * m).sqrt());
     2.0 * ((1.0 + zeta * zeta).sqrt() - zeta) / omega
 }
-
-/// The damping ratio beyond which the 0.9·Fn cap of the dashpot, not ζ, sets the stable step
-/// ([`critical_step`]): the linear limit there, 2(√(1 + 0.62²) − 0.62) = 1.113, lies below the
-/// capped scheme's 1.126 at large ζ.
-pub const CAPPED_ZETA: f64 = 0.62;
 
 /// The normal stiffness of one contact point in the linear law, Fn = kn·d + K1·d^POWER2
 /// (engine.md §4.7), as the tangent at the overlap K1 is scaled for, d = 0.1·BSIZAV
@@ -400,20 +395,18 @@ mod tests {
     }
 
     /// The contact of engine.md §4.7 as a scalar recurrence, stepped as the engine steps it: a
-    /// mass pressed into a one-sided spring by a constant load, the dashpot from the last
-    /// half-step velocity capped at 0.9·Fn. Returns whether the amplitude stays bounded.
-    fn capped_contact_is_stable(omega_dt: f64, zeta: f64) -> bool {
-        damped_contact_is_stable(omega_dt, zeta, 0.0)
-    }
-
-    /// The same with local damping α (LDMP, integrate.rs) on the resultant.
-    fn damped_contact_is_stable(omega_dt: f64, zeta: f64, alpha: f64) -> bool {
+    /// unit mass pressed into a one-sided unit spring by a unit load, the dashpot (damping ratio
+    /// ζ) from the last half-step velocity capped at 0.9·Fn, local damping α on the resultant
+    /// (LDMP, integrate.rs). Returns the largest |resultant| over the last 100 of 40,000 steps:
+    /// 0 once at rest, of the order of the load when it chatters, infinite when it diverges.
+    fn contact_residual(omega_dt: f64, zeta: f64, alpha: f64) -> f64 {
         let (m, k): (f64, f64) = (1.0, 1.0);
         let c = 2.0 * zeta * (k * m).sqrt();
         let dt = omega_dt;
         let load = 1.0;
         let (mut x, mut v) = (1.01 * load / k, 0.0);
-        for _ in 0..40_000 {
+        let mut worst: f64 = 0.0;
+        for n in 0..40_000 {
             let fs = if x > 0.0 { k * x } else { 0.0 };
             let dash = (c * v).clamp(-0.9 * fs, 0.9 * fs);
             let f = if x > 0.0 { (fs + dash).max(0.0) } else { 0.0 };
@@ -426,61 +419,47 @@ mod tests {
             v += dt * r / m;
             x += dt * v;
             if x.abs() > 100.0 {
-                return false;
+                return f64::INFINITY;
+            }
+            if n >= 39_900 {
+                worst = worst.max(r.abs());
             }
         }
-        true
+        worst
     }
 
     /// critical_step is the linear limit ω·DT = 2(√(1 + ζ²) − ζ) of central differences with a
-    /// dashpot (Belytschko's bound), checked against the engine's own contact recurrence: at
-    /// 0.99 of it the contact is stable for every ζ up to 100 (the 0.9·Fn cap holds the
-    /// over-critical dashpots), and for light damping the bound is sharp (unstable 5% above).
+    /// dashpot (Belytschko's bound), checked against the engine's own contact recurrence:
+    /// - at 0.99 of it the contact comes to rest for every ζ from 0.05 to 100, and under local
+    ///   damping α up to 0.9 when k and c are both taken (1 + α) times (LDMP scales the whole
+    ///   resultant, spring and dashpot, by 1 + α while the mass moves away from equilibrium);
+    /// - for light damping the bound is sharp (diverging 5% above it);
+    /// - over-critical dashpots (ζ ≥ 2) at 1.5 times the step stay bounded by the 0.9·Fn cap but
+    ///   chatter by about the load: why ζ is not capped.
     #[test]
-    fn critical_step_bounds_the_capped_contact_recurrence() {
+    fn critical_step_brings_the_engine_contact_to_rest() {
         let (m, k): (f64, f64) = (1.0, 1.0);
         assert!((critical_step(m, k, 0.0) - 2.0).abs() < 1e-15);
         let zeta_c = |z: f64| 2.0 * z * (k * m).sqrt();
         let want = 2.0 * ((1.0f64 + 0.04).sqrt() - 0.2);
         assert!((critical_step(m, k, zeta_c(0.2)) - want).abs() < 1e-15);
-        // Over the cap ζ no longer matters.
-        assert_eq!(
-            critical_step(m, k, zeta_c(5.0)),
-            critical_step(m, k, zeta_c(CAPPED_ZETA))
-        );
-        for z in [
-            0.0, 0.05, 0.1, 0.2, 0.3, 0.5, 0.62, 0.7, 1.0, 1.5, 2.27, 5.0, 10.0, 100.0,
-        ] {
-            let dt = critical_step(m, k, zeta_c(z));
-            assert!(
-                capped_contact_is_stable(0.99 * dt, z),
-                "ζ = {z}: unstable at 0.99 DT"
-            );
-            if z <= 0.1 {
-                assert!(
-                    !capped_contact_is_stable(1.05 * dt, z),
-                    "ζ = {z}: bound not sharp"
-                );
+        for alpha in [0.0, 0.3, 0.5, 0.7, 0.9] {
+            let f = 1.0 + alpha;
+            for z in [
+                0.05, 0.1, 0.2, 0.3, 0.5, 0.62, 1.0, 1.5, 2.27, 5.0, 10.0, 100.0,
+            ] {
+                let dt = critical_step(m, f * k, f * zeta_c(z));
+                let r = contact_residual(0.99 * dt, z, alpha);
+                assert!(r < 1e-6, "α = {alpha}, ζ = {z}: residual {r} at 0.99 DT");
             }
         }
-        // Local damping α stiffens the motion away from equilibrium to k(1 + α): the step
-        // divided by √(1 + α) is stable (and sharp without dashpots).
-        for alpha in [0.3, 0.5, 0.7, 0.9] {
-            let s = 1.0 / (1.0f64 + alpha).sqrt();
-            for z in [0.0, 0.2, 0.62, 2.0, 10.0] {
-                let dt = s * critical_step(m, k, zeta_c(z));
-                assert!(
-                    damped_contact_is_stable(0.99 * dt, z, alpha),
-                    "α = {alpha}, ζ = {z}: unstable at 0.99 DT"
-                );
-            }
-            if alpha <= 0.7 {
-                let dt = s * critical_step(m, k, 0.0);
-                assert!(
-                    !damped_contact_is_stable(1.03 * dt, 0.0, alpha),
-                    "α = {alpha}"
-                );
-            }
+        for z in [0.0, 0.05, 0.1] {
+            let dt = critical_step(m, k, zeta_c(z));
+            assert!(contact_residual(1.05 * dt, z, 0.0).is_infinite(), "ζ = {z}");
+        }
+        for z in [2.0, 5.0, 100.0] {
+            let r = contact_residual(1.5 * critical_step(m, k, zeta_c(z)), z, 0.0);
+            assert!(r.is_finite() && r > 0.5, "ζ = {z}: residual {r}");
         }
         // The time step scales as √(m/k).
         let r = critical_step(4.0, 1.0, 0.0) / critical_step(1.0, 1.0, 0.0);
