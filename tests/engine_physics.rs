@@ -537,3 +537,38 @@ fn driven_master_pushes_a_block() {
         "plate moved {travelled}"
     );
 }
+
+/// CDMP (engine.md §4.7): the dashpot of each point is 2ζ√(kn·m_pair) with m_pair the pair's
+/// eccentric effective mass, against a plane the block's own 1/(1/m + r²/I_min). The cube's
+/// normal impact on its four corners is then the linear spring–dashpot of the test above with
+/// C = 4·2ζ√(kn·m_pair), K = 4·kn, and its restitution follows the same formula.
+#[test]
+fn pair_dashpots_give_the_linear_spring_dashpot_restitution_of_their_ratio() {
+    let (mut w, i, m) = impact(0.0);
+    w.set_pair_dashpots(0.3).expect("cdmp");
+    let kn = w.pairs().props[0].kn;
+    let b = &w.blocks()[i];
+    let m_pair = 1.0 / (1.0 / b.mass + b.radius * b.radius / b.moments.min());
+    let c_total = 4.0 * 2.0 * 0.3 * (kn * m_pair).sqrt();
+    let k_total = 4.0 * kn;
+    let zeta = c_total / (2.0 * (k_total * m).sqrt());
+    assert!(zeta > 0.1 && zeta < 0.5, "ζ = {zeta}");
+    let w0 = (k_total / m).sqrt();
+    let wd = w0 * (1.0 - zeta * zeta).sqrt();
+    let te = (std::f64::consts::PI
+        - (2.0 * zeta * (1.0 - zeta * zeta).sqrt() / (1.0 - 2.0 * zeta * zeta)).atan())
+        / wd;
+    let xdot = (-zeta * w0 * te).exp() * ((wd * te).cos() - zeta * w0 / wd * (wd * te).sin());
+    let e_want = -xdot;
+    let (e, _) = bounce(&mut w, i);
+    assert!(
+        ((e - e_want) / e_want).abs() < 0.02,
+        "e = {e}, want {e_want} (ζ = {zeta})"
+    );
+    // Back to the original's dashpots (CTDGRT 0 here): an elastic bounce.
+    let (mut w, i, _) = impact(0.0);
+    w.set_pair_dashpots(0.3).expect("cdmp");
+    w.set_pair_dashpots(0.0).expect("cdmp off");
+    let (e, _) = bounce(&mut w, i);
+    assert!((e - 1.0).abs() < 0.01, "restitution {e}");
+}

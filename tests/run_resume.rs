@@ -415,7 +415,7 @@ fn resume_inside_a_print_interval_writes_the_same_force_means() {
 }
 
 /// The frozen restart of this format version (`tests/data/restart-v6/frozen_40`: two cubes on a
-/// floor inside a RUNN, with the blocks' local damping on (LDMP), with pending AFDM and AHFDM requests, live contacts, the model
+/// floor inside a RUNN, with the blocks' local damping (LDMP) and dashpots per pair (CDMP) on, with pending AFDM and AHFDM requests, live contacts, the model
 /// extensions on (PLST and WEAR state on the cube–floor contacts) and breakable stones (BRKG;
 /// the stones' strengths drawn, the break still to come). Decoding it and encoding it again must
 /// give the file byte for byte: any change of the payload layout (a field added, moved or
@@ -448,6 +448,11 @@ fn frozen_restart_encodes_back_byte_for_byte() {
         0.05,
         "the fixture has local damping (LDMP)"
     );
+    assert_eq!(
+        w.pair_dashpot_ratio(),
+        0.2,
+        "the fixture has dashpots per pair (CDMP)"
+    );
     assert_eq!(h.state_hash, w.state_hash_hex());
     assert!(h.deck_abs_path.ends_with("frozen.deck") && !h.run_dir.is_empty());
     let again = restart::encode(&p, &h, &payload).expect("encode");
@@ -469,6 +474,7 @@ fn format_version_5_restart_reads_without_local_damping() {
     let (h, payload): (_, RestartPayload) = restart::read(&p).expect("version 5 reads");
     let w = payload.world.as_ref().expect("a world");
     assert_eq!(w.local_damping(), 0.0);
+    assert_eq!(w.pair_dashpot_ratio(), 0.0);
     assert!(w.mechanisms().any() && w.breakage().any());
     assert_eq!(h.state_hash, w.state_hash_hex());
 }

@@ -119,6 +119,19 @@ fn dtbk_of_a_cube_and_a_slab_is_the_hand_computed_step() {
     let want = dtbk_by_hand(m, i_min, rad, 4.0, 1.0, 0.7);
     assert!((r2.dt - want).abs() / want < 1e-12, "{} vs {want}", r2.dt);
     assert!(r2.dt < r.dt);
+    // Under CDMP the dashpot is the lightest pair's own, 2ζ√(kn·m_pair) per point: far less
+    // over-critical than the original's AA3, so a longer step.
+    w.set_local_damping(0.0).expect("ldmp off");
+    w.set_pair_dashpots(0.2).expect("cdmp");
+    let r3 = w.set_time_step_from_blocks(1.0, 4.0).expect("dtbk");
+    let me = 1.0 / (1.0 / m + rad * rad / i_min);
+    let mp = 0.5 * me;
+    let k = 4.0 * KN * (1.0 + 0.1 / 0.15);
+    let c = 4.0 * 2.0 * 0.2 * (KN * mp).sqrt();
+    let zeta = c / (2.0 * (k * mp).sqrt());
+    let want = 2.0 * ((1.0 + zeta * zeta).sqrt() - zeta) / (k / mp).sqrt();
+    assert!((r3.dt - want).abs() / want < 1e-12, "{} vs {want}", r3.dt);
+    assert!(r3.dt > 2.0 * r.dt, "{} against {}", r3.dt, r.dt);
 }
 
 #[test]

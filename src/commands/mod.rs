@@ -39,7 +39,7 @@ macro_rules! commands {
 
 commands!(
     cnfg, init, rrst, wrst, genb, genm, chng, zvel, runn, abnd, ebnd, mbnd, mblk, cblk, amat, afrc,
-    ehbk, skct, ebkr, cmbc, otpc, otsc, afdm, ahfdm, hrtz, wear, plst, brkg, rest, dtbk, ldmp;
+    ehbk, skct, ebkr, cmbc, otpc, otsc, afdm, ahfdm, hrtz, wear, plst, brkg, rest, dtbk, ldmp, cdmp;
     refused: WSNG, MBLKD, RUNSTATIC, RUNDYNAMIC, APIDCF, ACPM
 );
 

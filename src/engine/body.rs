@@ -59,6 +59,14 @@ pub enum Other {
     Plane(u32),
 }
 
+/// The effective mass a contact force sees at distance `r` from a block's centroid, pushing
+/// across the axis of the smallest principal moment `i_min`: 1/m_e = 1/m + r²/I_min (the
+/// translational and rotational responses of the point add; docs/performance.md, the launches
+/// of perf-drop1000).
+pub fn eccentric_mass(mass: f64, i_min: f64, r: f64) -> f64 {
+    1.0 / (1.0 / mass + r * r / i_min)
+}
+
 /// One block: a convex piece with its rigid-body state. For a slave of a master the state is
 /// the master's motion evaluated at the piece.
 #[derive(Clone, Debug, Serialize, Deserialize)]

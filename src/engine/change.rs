@@ -2,15 +2,14 @@
 //! AFRC, ZVEL, MBND, the law): each change in one method that keeps the derived constants, the
 //! contact state and the energy guard consistent with it.
 
-use super::body::Other;
+use super::body::{Other, eccentric_mass};
 use super::error::EngineError;
-use super::guard::eccentric_mass;
 use super::mech::{BreakState, BreakTables, Breakage, Hertz, MechState, MechTables, Plastic, Wear};
 #[cfg(any(test, feature = "testkit"))]
 use super::params::LawKind;
 use super::params::{
     ContactSpec, Material, MaterialSpec, PairProps, PairTable, contact_tolerance, critical_step,
-    point_stiffness, time_step,
+    pair_dashpots, point_stiffness, time_step,
 };
 use super::plane::PlaneBc;
 use super::world::{ForceReplace, HarmonicForce, ScheduledLoad, World};
@@ -266,6 +265,7 @@ impl World {
         let mut lightest: Option<(usize, f64)> = None;
         let mut k_point: f64 = 0.0;
         let mut k_shear: f64 = 0.0;
+        let mut kn_max: f64 = 0.0;
         let mut seen = vec![false; nmat];
         for (i, b) in self.bodies.blocks.iter().enumerate() {
             if !b.alive || b.fixed || b.master.is_some() {
@@ -281,6 +281,7 @@ impl World {
                     let p = &props[PairTable::index(b.material, j)];
                     k_point = k_point.max(point_stiffness(p, init));
                     k_shear = k_shear.max(p.ks);
+                    kn_max = kn_max.max(p.kn);
                 }
             }
         }
@@ -291,11 +292,18 @@ impl World {
             )
         })?;
         let stiffness = (points * k_point).max(k_shear);
-        let dashpot = points * self.model.params.consts.aa3;
         let m_pair = 0.5 * m_e;
+        // The dashpot of a point: the original's AA3, or under CDMP the pair's own.
+        let zeta = self.model.damping.pair_ratio;
+        let c_point = if zeta > 0.0 {
+            pair_dashpots(zeta, kn_max, kn_max, m_pair).0
+        } else {
+            self.model.params.consts.aa3
+        };
+        let dashpot = points * c_point;
         // Local damping (LDMP) scales the resultant, spring and dashpot, by 1 + α while a block
         // moves away from equilibrium.
-        let f = 1.0 + self.model.local_damping.alpha;
+        let f = 1.0 + self.model.damping.alpha;
         let dt = safety * critical_step(m_pair, f * stiffness, f * dashpot);
         let (rho_min, kn00) = (self.model.min_density(), props[0].kn);
         let (a1, a2) = super::params::global_damping(init, rho_min, kn00, dt);
@@ -323,14 +331,33 @@ impl World {
                 "local damping alpha must be in [0, 1), found {alpha}"
             )));
         }
-        self.model.local_damping = super::params::LocalDamping { alpha };
+        self.model.damping.alpha = alpha;
         self.energy.reset();
         Ok(())
     }
 
     /// The local damping of the blocks (LDMP).
     pub fn local_damping(&self) -> f64 {
-        self.model.local_damping.alpha
+        self.model.damping.alpha
+    }
+
+    /// CDMP (deck-format.md CDMP, engine.md §4.7): the contact dashpots of every pair from its
+    /// own mass with damping ratio ζ from the next cycle on (`params::pair_dashpots`); 0 goes
+    /// back to the original's AA3, AA4. Fails unless ζ is finite and ≥ 0.
+    pub fn set_pair_dashpots(&mut self, zeta: f64) -> Result<(), EngineError> {
+        if !(zeta >= 0.0 && zeta.is_finite()) {
+            return Err(EngineError::Setup(format!(
+                "dashpot damping ratio must be finite and >= 0, found {zeta}"
+            )));
+        }
+        self.model.damping.pair_ratio = zeta;
+        self.energy.reset();
+        Ok(())
+    }
+
+    /// The dashpot damping ratio per pair (CDMP; 0: the original's constants).
+    pub fn pair_dashpot_ratio(&self) -> f64 {
+        self.model.damping.pair_ratio
     }
 
     /// CHNG EDISSIPATION: POWER2 (K1 of every pair recomputed with it).

@@ -14,7 +14,7 @@ use super::law::{
 };
 use super::mech::{MechState, PairMech, SlotMech};
 use super::par::for_each_mut;
-use super::params::{InitParams, Model, PairProps};
+use super::params::{InitParams, Model, PairProps, pair_dashpots};
 use crate::contact::grid::CellGrid;
 use crate::contact::wall::{WallPlane, centroid_distance, detect_wall};
 use crate::contact::{
@@ -231,6 +231,50 @@ pub(super) fn mech_input(
             };
     }
     mi
+}
+
+/// The mass a block responds with at a contact: its eccentric effective mass (a push at the
+/// bounding radius, `body::eccentric_mass`); `None` for a fixed block or a master's piece,
+/// taken as immovable, like a plane.
+fn response_mass(b: &Block) -> Option<f64> {
+    if b.fixed || b.master.is_some() {
+        None
+    } else {
+        Some(super::body::eccentric_mass(
+            b.mass,
+            b.moments.min(),
+            b.radius,
+        ))
+    }
+}
+
+/// The law's constants for one slot: those of the cycle, with the dashpots of the pair's own
+/// mass under CDMP (`Damping::pair_ratio`, [`pair_dashpots`]); two immovable sides keep the
+/// cycle's. The one place the per-pair dashpots are computed: the force loop and the reports
+/// both call it.
+pub(super) fn slot_law_constants(
+    model: &Model,
+    bodies: &Bodies,
+    s: &PairSlot,
+    props: &PairProps,
+    lk: &LawConstants,
+) -> LawConstants {
+    let zeta = model.damping.pair_ratio;
+    if zeta <= 0.0 {
+        return *lk;
+    }
+    let ma = response_mass(&bodies.blocks[s.a as usize]);
+    let mb = match s.b {
+        Other::Block(j) => response_mass(&bodies.blocks[j as usize]),
+        Other::Plane(_) => None,
+    };
+    let m_pair = match (ma, mb) {
+        (Some(a), Some(b)) => 1.0 / (1.0 / a + 1.0 / b),
+        (Some(m), None) | (None, Some(m)) => m,
+        (None, None) => return *lk,
+    };
+    let (aa3, aa4) = pair_dashpots(zeta, props.kn, props.ks, m_pair);
+    LawConstants { aa3, aa4, ..*lk }
 }
 
 /// The law's constants of this cycle (engine.md §4.1).
@@ -507,6 +551,7 @@ impl Contacts {
             let a = &blocks[s.a as usize];
             let (mb, mat_b) = side_b(bodies, s.b);
             let props = pairs.get(a.material, mat_b);
+            let lk = slot_law_constants(model, bodies, s, props, &lk);
             match model.mech.get(a.material, mat_b) {
                 None => {
                     s.force = law.pair_force(&s.geom, &side_of(a), &mb, props, &lk, &mut s.hist);
@@ -597,6 +642,7 @@ impl Contacts {
             let a = &bodies.blocks[s.a as usize];
             let (mb, mat_b) = side_b(bodies, s.b);
             let props = model.pairs.get(a.material, mat_b);
+            let lk = slot_law_constants(model, bodies, s, props, &lk);
             let law = model.params.law;
             let point_forces = match model.mech.get(a.material, mat_b) {
                 None => law.point_forces(&s.geom, &side_of(a), &mb, props, &lk, &s.hist),

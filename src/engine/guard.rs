@@ -57,13 +57,7 @@ fn dt_cause(model: &Model, bodies: &Bodies) -> String {
     )
 }
 
-/// The effective mass a contact force sees at distance `r` from a block's centroid, pushing
-/// across the axis of the smallest principal moment `i_min`: 1/m_e = 1/m + r²/I_min (the
-/// translational and rotational responses of the point add; docs/performance.md, the launches
-/// of perf-drop1000).
-pub fn eccentric_mass(mass: f64, i_min: f64, r: f64) -> f64 {
-    1.0 / (1.0 / mass + r * r / i_min)
-}
+pub use super::body::eccentric_mass;
 
 /// Stops at the first live block with a non-finite position or velocity.
 pub(super) fn check_finite(model: &Model, bodies: &Bodies, cycle: u64) -> Result<(), EngineError> {

@@ -65,7 +65,7 @@ pub use law::{ContactLaw, PointForce};
 pub use master::{Master, MasterControl};
 pub use master_bc::{MasterReport, MasterSlaves, MasterSpec, slave_spec};
 pub use params::{
-    Constants, ContactSpec, GuardParams, InitParams, LawKind, LocalDamping, Material, MaterialSpec,
+    Constants, ContactSpec, Damping, GuardParams, InitParams, LawKind, Material, MaterialSpec,
     PairProps, PairTable, Params,
 };
 pub use plane::{Plane, PlaneBc, PlaneMotionKind};

@@ -75,19 +75,22 @@ pub struct Model {
     pub mech: super::mech::MechTables,
     /// Breakable stones per material (BRKG; mech.rs, breakage.rs).
     pub brk: super::mech::BreakTables,
-    /// Local (non-viscous) damping of the free individual blocks (LDMP; integrate.rs).
-    pub local_damping: LocalDamping,
+    /// The bloks3d damping options: local damping (LDMP) and dashpots per pair (CDMP).
+    pub damping: Damping,
 }
 
-/// Local damping (LDMP, a bloks3d extension; engine.md §4.3): each component of a free
-/// individual block's resultant force and moment is reduced by α times its magnitude against
-/// the direction of the block's velocity in that component, F_i − α·|F_i|·sign(v_i) (Cundall's
-/// local damping). It removes energy only where the block moves, whatever the frequency, and
-/// vanishes at equilibrium; off (α = 0) unless a deck switches it on.
+/// The damping options of bloks3d (format version 6), both off unless a deck switches them on.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
-pub struct LocalDamping {
-    /// α, 0 ≤ α < 1.
+pub struct Damping {
+    /// Local damping α of the free individual blocks (LDMP, engine.md §4.3; integrate.rs): each
+    /// component of the resultant force and moment is reduced by α times its magnitude against
+    /// the block's velocity in that component, F_i − α·|F_i|·sign(v_i) (Cundall's local
+    /// damping). 0 ≤ α < 1; 0 is off.
     pub alpha: f64,
+    /// The damping ratio ζ of the contact dashpots per pair (CDMP, engine.md §4.7): the normal
+    /// dashpot of a point is 2ζ√(kn·m_pair), m_pair the pair's eccentric effective mass
+    /// ([`pair_dashpots`]), the shear one that times ks/kn. 0: the original's AA3, AA4.
+    pub pair_ratio: f64,
 }
 
 impl Model {
@@ -260,6 +263,15 @@ pub fn critical_step(m: f64, k: f64, c: f64) -> f64 {
     let omega = (k / m).sqrt();
     let zeta = c / (2.0 * (k * m).sqrt());
     2.0 * ((1.0 + zeta * zeta).sqrt() - zeta) / omega
+}
+
+/// The dashpots of one contact point under CDMP (engine.md §4.7): for a pair of eccentric
+/// effective mass `m_pair` and normal stiffness `kn`, the normal dashpot 2ζ√(kn·m_pair) (the
+/// damping ratio ζ of the pair's own mass on one point, as CTDGRT is of a BSIZAV cube's for the
+/// original's AA3) and the shear dashpot that times ks/kn (as AA4/AA3). Returns (normal, shear).
+pub fn pair_dashpots(zeta: f64, kn: f64, ks: f64, m_pair: f64) -> (f64, f64) {
+    let c = 2.0 * zeta * (kn * m_pair).sqrt();
+    (c, c * ks / kn)
 }
 
 /// The normal stiffness of one contact point in the linear law, Fn = kn·d + K1·d^POWER2

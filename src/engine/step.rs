@@ -118,7 +118,7 @@ impl World {
             zero: k.zero,
             halve: c == 0 && !self.clock.restarted,
             two_d: self.model.params.two_d,
-            local_damping: self.model.local_damping.alpha,
+            local_damping: self.model.damping.alpha,
         };
         // 3. Masters move, in index order, from their slaves' loads of the previous cycle; their
         // BCs (master_bc.rs) set each one's control and BC force for this cycle first.

@@ -17,8 +17,8 @@ use super::master::Master;
 use super::master::MasterControl;
 use super::mech::{BreakState, BreakTables, MechState, MechTables, SlotMech};
 use super::params::{
-    Constants, ContactSpec, InitParams, LawKind, LocalDamping, Material, MaterialSpec, Model,
-    PairProps, PairTable, Params,
+    Constants, ContactSpec, Damping, InitParams, LawKind, Material, MaterialSpec, Model, PairProps,
+    PairTable, Params,
 };
 use super::plane::{Plane, PlaneBc};
 use crate::contact::CpMethod;
@@ -292,13 +292,13 @@ impl World {
     /// when the world has no mechanism state (see [`World::state_hash`]).
     pub(super) fn hashed_bytes(&self) -> Vec<u8> {
         let cfg = bincode::config::standard();
-        let r = if self.model.local_damping != LocalDamping::default() {
+        let r = if self.model.damping != Damping::default() {
             bincode::serde::encode_to_vec(
                 (
                     self.layout_base(),
                     self.layout_mech(),
                     self.layout_brk(),
-                    self.model.local_damping,
+                    self.model.damping,
                 ),
                 cfg,
             )
@@ -326,7 +326,7 @@ impl Serialize for World {
             self.layout_base(),
             self.layout_mech(),
             self.layout_brk(),
-            self.model.local_damping,
+            self.model.damping,
         )
             .serialize(s)
     }
@@ -339,19 +339,19 @@ impl<'de> Deserialize<'de> for World {
     fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<World, D::Error> {
         let version = crate::io::restart::decoding_version();
         let (r, m, k, ld) = if version >= 6 {
-            <(WorldRepr, MechRepr, BreakRepr, LocalDamping)>::deserialize(d)?
+            <(WorldRepr, MechRepr, BreakRepr, Damping)>::deserialize(d)?
         } else if version >= 4 {
             let (r, m, k) = <(WorldRepr, MechRepr, BreakRepr)>::deserialize(d)?;
-            (r, m, k, LocalDamping::default())
+            (r, m, k, Damping::default())
         } else if version == 3 {
             let (r, m) = <(WorldRepr, MechRepr)>::deserialize(d)?;
-            (r, m, BreakRepr::default(), LocalDamping::default())
+            (r, m, BreakRepr::default(), Damping::default())
         } else {
             (
                 WorldRepr::deserialize(d)?,
                 MechRepr::default(),
                 BreakRepr::default(),
-                LocalDamping::default(),
+                Damping::default(),
             )
         };
         let mut slots = r.slots;
@@ -374,7 +374,7 @@ impl<'de> Deserialize<'de> for World {
                 pairs: r.pairs,
                 mech: m.tables,
                 brk: k.tables,
-                local_damping: ld,
+                damping: ld,
             },
             bodies: Bodies {
                 blocks: r.blocks,
@@ -467,7 +467,7 @@ impl World {
                 pairs: table,
                 mech: MechTables::default(),
                 brk: BreakTables::default(),
-                local_damping: LocalDamping::default(),
+                damping: Damping::default(),
             },
             bodies: Bodies::default(),
             contacts: Contacts {

@@ -46,8 +46,9 @@ pub const MAGIC: &[u8; 8] = b"BLOKS3DR";
 /// from another folder finds the deck, the run folder and the library; the payload is the
 /// version-4 one. An older header reads with both empty.
 ///
-/// Version 6 (issue 15, LDMP) appends to the world the local damping of the blocks
-/// (`engine::LocalDamping`, α); an older payload reads with it off.
+/// Version 6 (issue 15, LDMP and CDMP) appends to the world the damping options
+/// (`engine::Damping`: the blocks' local damping α, the per-pair dashpot ratio); an older
+/// payload reads with both off.
 pub const FORMAT_VERSION: u32 = 6;
 /// The restart format versions this build reads.
 pub const READS_VERSIONS: [u32; 6] = [1, 2, 3, 4, 5, 6];
