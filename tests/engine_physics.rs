@@ -339,6 +339,18 @@ fn undamped_impact_restitution_one_and_half_period_contact() {
     );
 }
 
+/// The restitution of a linear spring–dashpot with the tension cut (the contact ends when the
+/// force returns to zero), Schwager & Pöschel (2007), Phys. Rev. E 75: with ω_d = ω₀√(1−ζ²) the
+/// contact ends at t_e = (π − atan(2ζ√(1−ζ²)/(1−2ζ²)))/ω_d and e = −ẋ(t_e)/v₀.
+fn linear_dashpot_restitution(zeta: f64, w0: f64) -> f64 {
+    let wd = w0 * (1.0 - zeta * zeta).sqrt();
+    let te = (std::f64::consts::PI
+        - (2.0 * zeta * (1.0 - zeta * zeta).sqrt() / (1.0 - 2.0 * zeta * zeta)).atan())
+        / wd;
+    let xdot = (-zeta * w0 * te).exp() * ((wd * te).cos() - zeta * w0 / wd * (wd * te).sin());
+    -xdot
+}
+
 /// Damped impact, linear spring–dashpot with the tension cut (contact ends when the force
 /// returns to zero): Schwager & Pöschel (2007), Phys. Rev. E 75, eq. for the linear dashpot:
 /// with ζ = C/(2√(K m)) and ω_d = ω₀√(1−ζ²), the contact ends at
@@ -351,13 +363,7 @@ fn damped_impact_matches_linear_spring_dashpot_restitution() {
     let k_total = 4.0 * kn;
     let zeta = c_total / (2.0 * (k_total * m).sqrt());
     assert!(zeta > 0.05 && zeta < 0.5, "ζ = {zeta}");
-    let w0 = (k_total / m).sqrt();
-    let wd = w0 * (1.0 - zeta * zeta).sqrt();
-    let te = (std::f64::consts::PI
-        - (2.0 * zeta * (1.0 - zeta * zeta).sqrt() / (1.0 - 2.0 * zeta * zeta)).atan())
-        / wd;
-    let xdot = (-zeta * w0 * te).exp() * ((wd * te).cos() - zeta * w0 / wd * (wd * te).sin());
-    let e_want = -xdot;
+    let e_want = linear_dashpot_restitution(zeta, (k_total / m).sqrt());
     let (e, _) = bounce(&mut w, i);
     assert!(
         ((e - e_want) / e_want).abs() < 0.02,
@@ -553,13 +559,7 @@ fn pair_dashpots_give_the_linear_spring_dashpot_restitution_of_their_ratio() {
     let k_total = 4.0 * kn;
     let zeta = c_total / (2.0 * (k_total * m).sqrt());
     assert!(zeta > 0.1 && zeta < 0.5, "ζ = {zeta}");
-    let w0 = (k_total / m).sqrt();
-    let wd = w0 * (1.0 - zeta * zeta).sqrt();
-    let te = (std::f64::consts::PI
-        - (2.0 * zeta * (1.0 - zeta * zeta).sqrt() / (1.0 - 2.0 * zeta * zeta)).atan())
-        / wd;
-    let xdot = (-zeta * w0 * te).exp() * ((wd * te).cos() - zeta * w0 / wd * (wd * te).sin());
-    let e_want = -xdot;
+    let e_want = linear_dashpot_restitution(zeta, (k_total / m).sqrt());
     let (e, _) = bounce(&mut w, i);
     assert!(
         ((e - e_want) / e_want).abs() < 0.02,
