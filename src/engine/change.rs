@@ -244,16 +244,16 @@ impl World {
 
     /// DTBK (deck-format.md DTBK, engine.md §4.1): DT from the blocks themselves instead of a
     /// cube of BSIZMN. The stiffest contact a free block can make is `points` points of the
-    /// stiffest pair of its material ([`point_stiffness`]; or the pair's ks if larger) with a
-    /// dashpot AA3 at each point, and the lightest response is two blocks of the smallest
-    /// eccentric effective mass m_e = 1/(1/m + r²/I_min) ([`eccentric_mass`], a point at the
-    /// bounding radius) pushing on each other, m_e/2. DT = `safety` × [`critical_step`] of that
-    /// oscillator, its stiffness and dashpot taken 1 + α times under the blocks' local damping α
-    /// (LDMP scales the resultant so while a block moves away from equilibrium: put LDMP before
-    /// DTBK); AA1, AA2 follow
-    /// the new DT (as CHNG TIMESTEP does, with ρmin); FRAC, K1,
-    /// TOLCTC and AA3, AA4 are unchanged. Blocks added later (GENB, CBLK, fragments) are not
-    /// seen: run DTBK after the last of them. Fails with no free individual block.
+    /// stiffest pair of its material ([`point_stiffness`]; or the pair's ks if larger), each
+    /// with its dashpot (AA3, or under CDMP the pair's own, [`pair_dashpots`]), and the lightest
+    /// response is two blocks of the smallest eccentric effective mass
+    /// m_e = 1/(1/m + r²/I_min) ([`eccentric_mass`], a point at the bounding radius) pushing on
+    /// each other, m_e/2. DT = `safety` × [`critical_step`] of that oscillator, its stiffness
+    /// and dashpot taken 1 + α times under the blocks' local damping α (LDMP scales the
+    /// resultant so while a block moves away from equilibrium: put LDMP and CDMP before DTBK).
+    /// AA1, AA2 follow the new DT (as CHNG TIMESTEP does, with ρmin); FRAC, K1, TOLCTC and
+    /// AA3, AA4 are unchanged. Blocks added later (GENB, CBLK, fragments) are not seen: run DTBK
+    /// after the last of them. Fails with no free individual block.
     pub fn set_time_step_from_blocks(
         &mut self,
         safety: f64,

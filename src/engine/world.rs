@@ -319,8 +319,8 @@ impl World {
 
 impl Serialize for World {
     /// Format version 6: the version-2 fields, then the mechanisms (version 3), then breakage
-    /// (version 4), then local damping (version 6; a tuple in bincode is its parts one after the
-    /// other).
+    /// (version 4), then the damping options, LDMP and CDMP (version 6; a tuple in bincode is
+    /// its parts one after the other).
     fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         (
             self.layout_base(),
