@@ -121,6 +121,17 @@ pub struct Block {
 }
 
 impl Block {
+    /// The mass the block responds with at a contact: its eccentric effective mass (a push at
+    /// the bounding radius, [`eccentric_mass`]); `None` for a fixed block or a master's piece,
+    /// taken as immovable, like a plane (CDMP's pair mass, DTBK's lightest response).
+    pub fn response_mass(&self) -> Option<f64> {
+        if self.fixed || self.master.is_some() {
+            None
+        } else {
+            Some(eccentric_mass(self.mass, self.moments.min(), self.radius))
+        }
+    }
+
     /// Builds a block from corners given relative to (or around) its centroid, placed with its
     /// centroid at `position` and its given corner frame rotated by `rotation`. Mass properties
     /// are computed exactly; the corners are re-expressed in the principal frame.

@@ -2,7 +2,7 @@
 //! AFRC, ZVEL, MBND, the law): each change in one method that keeps the derived constants, the
 //! contact state and the energy guard consistent with it.
 
-use super::body::{Other, eccentric_mass};
+use super::body::Other;
 use super::error::EngineError;
 use super::mech::{BreakState, BreakTables, Breakage, Hertz, MechState, MechTables, Plastic, Wear};
 #[cfg(any(test, feature = "testkit"))]
@@ -247,7 +247,7 @@ impl World {
     /// stiffest pair of its material ([`point_stiffness`]; or the pair's ks if larger), each
     /// with its dashpot (AA3, or under CDMP the pair's own, [`pair_dashpots`]), and the lightest
     /// response is two blocks of the smallest eccentric effective mass
-    /// m_e = 1/(1/m + r²/I_min) ([`eccentric_mass`], a point at the bounding radius) pushing on
+    /// m_e = 1/(1/m + r²/I_min) (`Block::response_mass`, a point at the bounding radius) pushing on
     /// each other, m_e/2. DT = `safety` × [`critical_step`] of that oscillator, its stiffness
     /// and dashpot taken 1 + α times under the blocks' local damping α (LDMP scales the
     /// resultant so while a block moves away from equilibrium: put LDMP and CDMP before DTBK).
@@ -268,10 +268,9 @@ impl World {
         let mut kn_max: f64 = 0.0;
         let mut seen = vec![false; nmat];
         for (i, b) in self.bodies.blocks.iter().enumerate() {
-            if !b.alive || b.fixed || b.master.is_some() {
+            let Some(me) = b.response_mass().filter(|_| b.alive) else {
                 continue;
-            }
-            let me = eccentric_mass(b.mass, b.moments.min(), b.radius);
+            };
             if lightest.is_none_or(|(_, m)| me < m) {
                 lightest = Some((i, me));
             }

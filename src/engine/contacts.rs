@@ -233,21 +233,6 @@ pub(super) fn mech_input(
     mi
 }
 
-/// The mass a block responds with at a contact: its eccentric effective mass (a push at the
-/// bounding radius, `body::eccentric_mass`); `None` for a fixed block or a master's piece,
-/// taken as immovable, like a plane.
-fn response_mass(b: &Block) -> Option<f64> {
-    if b.fixed || b.master.is_some() {
-        None
-    } else {
-        Some(super::body::eccentric_mass(
-            b.mass,
-            b.moments.min(),
-            b.radius,
-        ))
-    }
-}
-
 /// The law's constants for one slot: those of the cycle, with the dashpots of the pair's own
 /// mass under CDMP (`Damping::pair_ratio`, [`pair_dashpots`]); two immovable sides keep the
 /// cycle's. The one place the per-pair dashpots are computed: the force loop and the reports
@@ -263,9 +248,9 @@ pub(super) fn slot_law_constants(
     if zeta <= 0.0 {
         return *lk;
     }
-    let ma = response_mass(&bodies.blocks[s.a as usize]);
+    let ma = bodies.blocks[s.a as usize].response_mass();
     let mb = match s.b {
-        Other::Block(j) => response_mass(&bodies.blocks[j as usize]),
+        Other::Block(j) => bodies.blocks[j as usize].response_mass(),
         Other::Plane(_) => None,
     };
     let m_pair = match (ma, mb) {
