@@ -1280,3 +1280,47 @@ fn dtbk_valid_and_malformed() {
     );
     assert!(h.contains("before any block"), "{h}");
 }
+
+/// PBND: `IAXIS LO HI` (deck-format.md PBND); IAXIS 1–3, HI ≥ LO (equal switches it off),
+/// each error at the field's line and column.
+#[test]
+fn pbnd_valid_and_malformed() {
+    let c = ok(&format!("2\n{INIT2}PBND\n1 0.28 0.52\n"));
+    let p: &bloks3d::commands::pbnd::Pbnd = first(&c);
+    assert_eq!((p.axis.value, p.lo.value, p.hi.value), (1, 0.28, 0.52));
+    let off = ok(&format!("2\n{INIT2}PBND\n3 0.5 0.5\n"));
+    let p: &bloks3d::commands::pbnd::Pbnd = first(&off);
+    assert_eq!(p.axis.value, 3);
+    err_at(
+        &format!("2\n{INIT2}PBND\n4 0 1\n"),
+        Dialect::Auto,
+        17,
+        1,
+        "PBND",
+        "IAXIS",
+    );
+    err_at(
+        &format!("2\n{INIT2}PBND\n1 0.5 0.2\n"),
+        Dialect::Auto,
+        17,
+        7,
+        "PBND",
+        "HI",
+    );
+    err_at(
+        &format!("2\n{INIT2}PBND\n1 0.5\nZVEL\n"),
+        Dialect::Auto,
+        18,
+        1,
+        "PBND",
+        "HI",
+    );
+    err_at(
+        &format!("2\n{INIT2}PBND\nx 0 1\n"),
+        Dialect::Auto,
+        17,
+        1,
+        "PBND",
+        "IAXIS",
+    );
+}

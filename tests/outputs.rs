@@ -109,6 +109,7 @@ fn snapshot(cycle: u64) -> Snapshot {
         }],
         mech: None,
         breakage: None,
+        periodic: None,
     }
 }
 

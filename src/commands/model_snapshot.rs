@@ -6,7 +6,7 @@ use crate::engine::body::Other;
 use crate::geom::Vec3;
 use crate::io::snapshot::{
     BlockView, BodyKind, BreakMeasures, ContactPointView, ContactView, MasterView, MechMeasures,
-    PlaneView, Snapshot,
+    PeriodicMeasures, PlaneView, Snapshot,
 };
 
 /// Fills `s` from the world: blocks, contacts, masters, planes.
@@ -35,6 +35,13 @@ pub fn snapshot_of(w: &World, origin: &[Vec3], s: &mut Snapshot) {
             fines_mass: b.fines_mass,
             fines_count: b.fines_count,
             breaks: b.breaks,
+        });
+    }
+    if w.periodic().any() {
+        let t = w.periodic_transfer();
+        s.periodic = Some(PeriodicMeasures {
+            force: [t[0].0, t[1].0, t[2].0],
+            contacts: [t[0].1 as u64, t[1].1 as u64, t[2].1 as u64],
         });
     }
     let init = &w.params().init;

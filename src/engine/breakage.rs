@@ -29,6 +29,7 @@
 //! contacts re-formed and the load redistributed); until then it is "fresh".
 
 use super::body::{Block, Prototype};
+use super::contacts::Contacts;
 use super::error::EngineError;
 use super::mech::{Breakage, strength_variate};
 use super::world::World;
@@ -208,11 +209,16 @@ impl World {
             if let super::body::Other::Block(j) = s.b {
                 ends[1] = Some(j as usize);
             }
-            for i in ends.into_iter().flatten() {
+            let point = loading_point(&s.geom.plane, &s.geom.points);
+            // Across a periodic boundary the points lie at B's image: B's load acts at the
+            // point moved back by the image's shift.
+            let b_shift = Contacts::image_of_b(&self.model, &self.bodies, s).unwrap_or_default();
+            for (end, i) in ends.into_iter().enumerate() {
+                let Some(i) = i else { continue };
                 if loads[i].is_none_or(|l| f > l.force) {
                     loads[i] = Some(StoneLoad {
                         force: f,
-                        point: loading_point(&s.geom.plane, &s.geom.points),
+                        point: if end == 1 { point - b_shift } else { point },
                         normal: s.geom.plane.normal,
                     });
                 }

@@ -359,6 +359,41 @@ impl World {
         self.model.damping.pair_ratio
     }
 
+    /// PBND (deck-format.md PBND, engine.md §4.9): makes axis `axis` (0 = x, 1 = y, 2 = z)
+    /// periodic over [lo, hi) from now on, or not periodic with `None`. Free individual blocks
+    /// outside the cell are brought into it at once; the candidate pairs are rebuilt at the next
+    /// cycle, when the widths of the blocks are checked against the period
+    /// (`contacts::check_periodic_extents`). Fails for an axis beyond z, or a cell that is not
+    /// finite with lo < hi.
+    pub fn set_periodic(
+        &mut self,
+        axis: usize,
+        cell: Option<(f64, f64)>,
+    ) -> Result<(), EngineError> {
+        if axis > 2 {
+            return Err(EngineError::Setup(format!(
+                "periodic axis must be 0, 1 or 2 (x, y, z), found {axis}"
+            )));
+        }
+        if let Some((lo, hi)) = cell
+            && !(lo.is_finite() && hi.is_finite() && lo < hi)
+        {
+            return Err(EngineError::Setup(format!(
+                "a periodic cell needs finite LO < HI, found LO = {lo}, HI = {hi}"
+            )));
+        }
+        self.model.periodic.axes[axis] = cell;
+        super::step::wrap_periodic(&mut self.bodies, &self.model);
+        self.contacts.rebuild = true;
+        self.energy.reset();
+        Ok(())
+    }
+
+    /// The periodic axes (PBND).
+    pub fn periodic(&self) -> &super::periodic::Periodic {
+        &self.model.periodic
+    }
+
     /// CHNG EDISSIPATION: POWER2 (K1 of every pair recomputed with it).
     pub fn set_power2(&mut self, p: f64) {
         self.model.params.init.power2 = p;

@@ -8,6 +8,7 @@
 use super::bodies::Bodies;
 use super::body::{Block, Other};
 use super::detect::detect_blocks;
+use super::error::EngineError;
 use super::law::{
     ContactLaw, LawConstants, MechInput, PairForce, PointForce, ShearHistory, SideMotion, e_star,
     g_star, mech_pair_force, mech_point_forces,
@@ -133,6 +134,9 @@ pub(super) struct Scratch {
     radii: Vec<f64>,
     keys: Vec<(u32, Other)>,
     block_pairs: Vec<(u32, u32)>,
+    /// Periodic boundaries: the block each ghost centre (after the blocks' own) is an image of.
+    ghost_of: Vec<u32>,
+    shifts: Vec<Vec3>,
 }
 
 impl Scratch {
@@ -160,8 +164,9 @@ fn skipped(skip: &[(usize, usize)], ma: usize, mb: usize) -> bool {
         .any(|&(x, y)| (x == ma && y == mb) || (x == mb && y == ma))
 }
 
-/// The motion of a pair's body B (a block or a plane) and its material.
-fn side_b(bodies: &Bodies, b: Other) -> (SideMotion, usize) {
+/// The motion of a pair's body B (a block or a plane) and its material; a block B is taken at
+/// its image nearest to A (`shift`, [`Contacts::image_of_b`]).
+fn side_b(bodies: &Bodies, b: Other, shift: &Option<Vec3>) -> (SideMotion, usize) {
     match b {
         Other::Plane(kp) => {
             let p = &bodies.planes[kp as usize];
@@ -176,7 +181,11 @@ fn side_b(bodies: &Bodies, b: Other) -> (SideMotion, usize) {
         }
         Other::Block(j) => {
             let b = &bodies.blocks[j as usize];
-            (side_of(b), b.material)
+            let mut m = side_of(b);
+            if let Some(sh) = shift {
+                m.centre += sh;
+            }
+            (m, b.material)
         }
     }
 }
@@ -233,6 +242,88 @@ pub(super) fn mech_input(
     mi
 }
 
+/// Periodic boundaries: the ghost centres of the blocks whose images come within reach of the
+/// periodic cell, appended after the blocks' own (`ghost_of` names each one's block). A small
+/// block reaches its radius + the largest small radius + the skin; a block larger than a cell
+/// (searched against all, `CellGrid::pairs`) its radius + the largest radius + the skin, so
+/// every pair within reach through some image is found from one side or the other.
+fn add_ghosts(s: &mut Scratch, model: &Model, bodies: &Bodies) {
+    let bsize = model.params.init.bsize;
+    let skin = model.params.skin;
+    let live = || bodies.blocks.iter().filter(|b| b.alive);
+    let r_all = live().map(|b| b.radius).fold(0.0, f64::max);
+    let r_small = live()
+        .filter(|b| b.radius <= bsize)
+        .map(|b| b.radius)
+        .fold(0.0, f64::max);
+    for (i, b) in bodies.blocks.iter().enumerate() {
+        if !b.alive {
+            continue;
+        }
+        let other = if b.radius > bsize { r_all } else { r_small };
+        model
+            .periodic
+            .ghost_shifts(&b.position, b.radius + other + skin, &mut s.shifts);
+        for sh in &s.shifts {
+            s.centres.push(b.position + sh);
+            s.radii.push(b.radius);
+            s.ghost_of.push(i as u32);
+        }
+    }
+}
+
+/// Periodic boundaries: the minimum image is the only one that can touch when, along every
+/// periodic axis, the two widest bodies that can meet reach less than half a period together
+/// (half extents + skin + 3·TOLCTC, the distance a potential contact is kept at). Fails with
+/// the blocks and figures otherwise.
+fn check_periodic_extents(model: &Model, bodies: &Bodies) -> Result<(), EngineError> {
+    let k = &model.params;
+    let margin = k.skin + 3.0 * k.consts.tolctc;
+    for (d, axis) in model.periodic.axes.iter().enumerate() {
+        let Some((lo, hi)) = axis else { continue };
+        // The widest body, and the widest of another group (a master's pieces never meet
+        // each other), in one pass.
+        let mut w1: Option<(f64, usize, usize)> = None;
+        let mut w2: Option<(f64, usize, usize)> = None;
+        for (i, b) in bodies.blocks.iter().enumerate() {
+            if !b.alive {
+                continue;
+            }
+            let e = super::periodic::half_extent(&b.world_corners, &b.position, d);
+            let w = (e, b.master.map_or(i, |m| bodies.blocks.len() + m), i);
+            match w1 {
+                Some(top) if w.0 <= top.0 => {
+                    if w.1 != top.1 && w2.is_none_or(|x| w.0 > x.0) {
+                        w2 = Some(w);
+                    }
+                }
+                Some(top) => {
+                    if w.1 != top.1 {
+                        w2 = Some(top);
+                    }
+                    w1 = Some(w);
+                }
+                None => w1 = Some(w),
+            }
+        }
+        let (Some((e1, _, i1)), Some((e2, _, i2))) = (w1, w2) else {
+            continue;
+        };
+        let half = 0.5 * (hi - lo);
+        if e1 + e2 + margin >= half {
+            return Err(EngineError::Setup(format!(
+                "periodic axis {} (period {} m): blocks {i1} and {i2} reach {:.6e} m and {:.6e} m                  along it, which with the skin and contact tolerance ({margin:.3e} m) is not less                  than half the period ({half:.6e} m); a pair could then touch through two images.                  Make the period longer than 2·({:.6e} m)",
+                ["x", "y", "z"][d],
+                hi - lo,
+                e1,
+                e2,
+                e1 + e2 + margin
+            )));
+        }
+    }
+    Ok(())
+}
+
 /// The law's constants for one slot: those of the cycle, with the dashpots of the pair's own
 /// mass under CDMP (`Damping::pair_ratio`, [`pair_dashpots`]); two immovable sides keep the
 /// cycle's. The one place the per-pair dashpots are computed: the force loop and the reports
@@ -279,6 +370,24 @@ impl Contacts {
         &self.slots
     }
 
+    /// Where a slot's block B is met: `Some(shift)` to its image nearest to A across periodic
+    /// boundaries (PBND, periodic.rs), `None` where it is met where it is (no periodic axis,
+    /// a plane, or the nearest image is B itself).
+    #[inline]
+    pub(super) fn image_of_b(model: &Model, bodies: &Bodies, s: &PairSlot) -> Option<Vec3> {
+        let per = &model.periodic;
+        match s.b {
+            Other::Block(j) if per.any() => {
+                let sh = per.image_shift(
+                    &bodies.blocks[s.a as usize].position,
+                    &bodies.blocks[j as usize].position,
+                );
+                (sh != Vec3::zeros()).then_some(sh)
+            }
+            _ => None,
+        }
+    }
+
     /// Whether the two materials are skipped (SKCT).
     pub fn is_skipped(&self, ma: usize, mb: usize) -> bool {
         skipped(&self.skip, ma, mb)
@@ -322,8 +431,14 @@ impl Contacts {
                 .any(|p| p.alive && p.moved_since_build > half_skin)
     }
 
-    /// Rebuilds the candidate pair list, carrying over the state of pairs that stay.
-    pub(super) fn rebuild_pairs(&mut self, bodies: &mut Bodies, model: &Model) {
+    /// Rebuilds the candidate pair list, carrying over the state of pairs that stay. With
+    /// periodic axes (PBND) the blocks near a periodic boundary are also searched as ghosts
+    /// at their images; fails when some pair could touch through two images.
+    pub(super) fn rebuild_pairs(
+        &mut self,
+        bodies: &mut Bodies,
+        model: &Model,
+    ) -> Result<(), EngineError> {
         let skin = model.params.skin;
         let init = &model.params.init;
         let s = &mut self.scratch;
@@ -337,7 +452,17 @@ impl Contacts {
             s.radii.push(b.radius);
         }
         let blocks = &bodies.blocks;
-        s.grid.build(&s.centres, |i| blocks[i].alive);
+        let n = blocks.len();
+        s.ghost_of.clear();
+        if model.periodic.any() {
+            check_periodic_extents(model, bodies)?;
+            add_ghosts(s, model, bodies);
+        }
+        let ghost_of = &s.ghost_of;
+        let orig = |i: usize| {
+            if i < n { i } else { ghost_of[i - n] as usize }
+        };
+        s.grid.build(&s.centres, |i| blocks[orig(i)].alive);
         // Headroom of 25% over the last count, so that after warm-up the lists do not grow.
         let grow = |len: usize| len + len / 4 + 16;
         let want = grow(s.block_pairs.len());
@@ -359,13 +484,24 @@ impl Contacts {
             &s.radii,
             skin,
             |a, b| {
+                let (a, b) = (orig(a), orig(b));
                 let (ba, bb) = (&blocks[a], &blocks[b]);
                 let both_fixed = ba.fixed && bb.fixed;
                 let same_master = ba.master.is_some() && ba.master == bb.master;
-                !both_fixed && !same_master && !skipped(skip, ba.material, bb.material)
+                a != b && !both_fixed && !same_master && !skipped(skip, ba.material, bb.material)
             },
             &mut s.block_pairs,
         );
+        if !s.ghost_of.is_empty() {
+            // A pair met through a ghost is the pair of the blocks themselves (one slot; the
+            // detection takes B's nearest image).
+            for p in &mut s.block_pairs {
+                let (x, y) = (orig(p.0 as usize) as u32, orig(p.1 as usize) as u32);
+                *p = (x.min(y), x.max(y));
+            }
+            s.block_pairs.sort_unstable();
+            s.block_pairs.dedup();
+        }
         // Keys: for each A in order, its block partners then its planes.
         s.keys.clear();
         let mut bp = 0;
@@ -438,6 +574,7 @@ impl Contacts {
             p.moved_since_build = 0.0;
         }
         self.rebuild = false;
+        Ok(())
     }
 
     /// Detection for every candidate pair, then the force law, each in parallel over pairs
@@ -479,6 +616,7 @@ impl Contacts {
                 }
                 Other::Block(j) => {
                     let b = &blocks[j as usize];
+                    let shift = Self::image_of_b(model, bodies, s);
                     let mv = a.step_move + b.step_move;
                     if rough
                         && !ctx.first_cycle
@@ -494,7 +632,11 @@ impl Contacts {
                     } else {
                         s.clearance = Clearance(0.0, ctx.tolctc);
                         let r = a.radius + b.radius;
-                        let near = (a.position - b.position).norm_squared() <= r * r;
+                        let bc = match shift {
+                            Some(sh) => b.position + sh,
+                            None => b.position,
+                        };
+                        let near = (a.position - bc).norm_squared() <= r * r;
                         if !near {
                             s.warm = None;
                         }
@@ -504,6 +646,7 @@ impl Contacts {
                         near && detect_blocks(
                             a,
                             b,
+                            shift,
                             &mut s.warm,
                             &mut s.moved,
                             &mut s.clearance.0,
@@ -534,7 +677,7 @@ impl Contacts {
                 return;
             }
             let a = &blocks[s.a as usize];
-            let (mb, mat_b) = side_b(bodies, s.b);
+            let (mb, mat_b) = side_b(bodies, s.b, &Self::image_of_b(model, bodies, s));
             let props = pairs.get(a.material, mat_b);
             let lk = slot_law_constants(model, bodies, s, props, &lk);
             match model.mech.get(a.material, mat_b) {
@@ -625,7 +768,7 @@ impl Contacts {
         let lk = law_constants(model);
         self.slots.iter().filter(|s| s.touching()).map(move |s| {
             let a = &bodies.blocks[s.a as usize];
-            let (mb, mat_b) = side_b(bodies, s.b);
+            let (mb, mat_b) = side_b(bodies, s.b, &Self::image_of_b(model, bodies, s));
             let props = model.pairs.get(a.material, mat_b);
             let lk = slot_law_constants(model, bodies, s, props, &lk);
             let law = model.params.law;
@@ -661,6 +804,30 @@ impl Contacts {
         })
     }
 
+    /// Periodic boundaries (PBND): per axis, the normal force the stones carry across the
+    /// periodic boundary (compression positive: −Σ sign(n)·F_A,d over the real contacts met
+    /// through an image shifted n periods along d, F_A the pair's force on A) and the number of
+    /// those contacts. Zero on an axis that is not periodic. The transverse plane's reaction of
+    /// a rigid-walled slice is the same measure (thesis Fig. 6.9's residual horizontal force).
+    pub(super) fn periodic_transfer(&self, bodies: &Bodies, model: &Model) -> [(f64, usize); 3] {
+        let mut out = [(0.0, 0); 3];
+        if !model.periodic.any() {
+            return out;
+        }
+        for s in self.slots.iter().filter(|s| s.touching()) {
+            let Some(sh) = Self::image_of_b(model, bodies, s) else {
+                continue;
+            };
+            for (d, o) in out.iter_mut().enumerate() {
+                if sh[d] != 0.0 {
+                    o.0 -= sh[d].signum() * s.force.force_a[d];
+                    o.1 += 1;
+                }
+            }
+        }
+        out
+    }
+
     /// Number of pairs in real contact.
     pub fn contact_count(&self) -> usize {
         self.slots.iter().filter(|s| s.touching()).count()
@@ -676,6 +843,8 @@ impl Contacts {
                 + s.radii.capacity() * 8
                 + s.keys.capacity() * size_of::<(u32, Other)>()
                 + s.block_pairs.capacity() * 8
+                + s.ghost_of.capacity() * 4
+                + s.shifts.capacity() * 24
                 + s.grid.memory_bytes(),
         )
     }

@@ -7,6 +7,7 @@ use crate::contact::{
     ContactGeometry, ContactState, CpMethod, DetectParams, PairHistory, PosedBlock,
     detect_pair_into, rough_update_into,
 };
+use crate::geom::Vec3;
 
 /// The motion budget of a pair that a full SLM check found apart at the exact shortest-link
 /// distance `dist` (`pull` = 0): 0.99 × (dist − 3·TOLCTC), never negative.
@@ -32,13 +33,19 @@ pub fn separated_clearance(dist: f64, tolctc: f64) -> f64 {
 /// at c = 0, or for a new pair; otherwise the rough update from the stored nearest features,
 /// which itself falls back to a full check when it cannot vouch for the result.
 ///
+/// `b_shift` takes B to its image nearest to A across periodic boundaries (PBND): B's corners
+/// and centroid are moved by it for the check (into a per-thread buffer, reused); detection is
+/// translation invariant, so the pair's history stays valid whichever image it was found with.
+///
 /// `clearance` is set when the pair is discarded by a full check that found the bodies apart
 /// (the exact shortest link, distance D): how much further the two blocks may move before a
 /// full check could find anything but "apart beyond 3·TOLCTC" ([`separated_clearance`]); 0
 /// otherwise.
+#[allow(clippy::too_many_arguments)]
 pub fn detect_blocks(
     a: &Block,
     b: &Block,
+    b_shift: Option<Vec3>,
     warm: &mut Option<PairHistory>,
     moved: &mut f64,
     clearance: &mut f64,
@@ -46,7 +53,37 @@ pub fn detect_blocks(
     out: &mut ContactGeometry,
 ) -> bool {
     let pa = PosedBlock::new(&a.shape, &a.world_corners, a.position, a.radius);
-    let pb = PosedBlock::new(&b.shape, &b.world_corners, b.position, b.radius);
+    let Some(sh) = b_shift else {
+        let pb = PosedBlock::new(&b.shape, &b.world_corners, b.position, b.radius);
+        return detect_posed(a, b, &pa, &pb, warm, moved, clearance, params, out);
+    };
+    IMAGE_CORNERS.with_borrow_mut(|buf| {
+        buf.clear();
+        buf.extend(b.world_corners.iter().map(|c| c + sh));
+        let pb = PosedBlock::new(&b.shape, buf, b.position + sh, b.radius);
+        detect_posed(a, b, &pa, &pb, warm, moved, clearance, params, out)
+    })
+}
+
+thread_local! {
+    /// The corners of a block's periodic image, for [`detect_blocks`] (grown once per thread).
+    static IMAGE_CORNERS: std::cell::RefCell<Vec<Vec3>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+
+/// [`detect_blocks`] on the posed blocks.
+#[allow(clippy::too_many_arguments)]
+fn detect_posed(
+    a: &Block,
+    b: &Block,
+    pa: &PosedBlock<'_>,
+    pb: &PosedBlock<'_>,
+    warm: &mut Option<PairHistory>,
+    moved: &mut f64,
+    clearance: &mut f64,
+    params: &DetectParams,
+    out: &mut ContactGeometry,
+) -> bool {
+    let (pa, pb) = (*pa, *pb);
     let mut p = *params;
     p.step_moves = a.step_move + b.step_move;
     *moved += p.step_moves;
@@ -91,7 +128,6 @@ mod tests {
     use super::*;
     use crate::engine::integrate::refresh_corners;
     use crate::engine::scenario::random_stone;
-    use crate::geom::Vec3;
     use nalgebra::UnitQuaternion;
     use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
@@ -127,8 +163,9 @@ mod tests {
             );
             let (mut warm, mut moved, mut clear) = (None, 0.0, 0.0);
             let mut out = empty_geometry();
-            if detect_blocks(&a, &b, &mut warm, &mut moved, &mut clear, &params, &mut out)
-                || clear <= 0.0
+            if detect_blocks(
+                &a, &b, None, &mut warm, &mut moved, &mut clear, &params, &mut out,
+            ) || clear <= 0.0
             {
                 continue;
             }
@@ -161,7 +198,7 @@ mod tests {
                 let (mut w2, mut m2, mut c2) = (None, 0.0, 0.0);
                 let mut o2 = empty_geometry();
                 assert!(
-                    !detect_blocks(&a, &b, &mut w2, &mut m2, &mut c2, &params, &mut o2),
+                    !detect_blocks(&a, &b, None, &mut w2, &mut m2, &mut c2, &params, &mut o2),
                     "moved {spent} within the clearance {clear}, yet the pair was kept"
                 );
             }

@@ -51,6 +51,7 @@ pub mod master_bc;
 pub mod mech;
 mod par;
 pub mod params;
+pub mod periodic;
 pub mod plane;
 pub mod scenario;
 pub mod step;
@@ -68,6 +69,7 @@ pub use params::{
     Constants, ContactSpec, Damping, GuardParams, InitParams, LawKind, Material, MaterialSpec,
     PairProps, PairTable, Params,
 };
+pub use periodic::Periodic;
 pub use plane::{Plane, PlaneBc, PlaneMotionKind};
 pub use world::{
     BlockSpec, Elimination, ForceReplace, HarmonicForce, ScheduledLoad, StepTimings, World,

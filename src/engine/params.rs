@@ -77,6 +77,8 @@ pub struct Model {
     pub brk: super::mech::BreakTables,
     /// The bloks3d damping options: local damping (LDMP) and dashpots per pair (CDMP).
     pub damping: Damping,
+    /// The periodic axes (PBND, periodic.rs); none unless a deck sets them.
+    pub periodic: super::periodic::Periodic,
 }
 
 /// The damping options of bloks3d (format version 6), both off unless a deck switches them on.

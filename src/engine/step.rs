@@ -71,6 +71,33 @@ fn integrate_blocks(bodies: &mut Bodies, model: &Model, sk: &StepConstants) -> f
     w
 }
 
+/// Step 4b, periodic boundaries (PBND, periodic.rs): a free individual block whose centroid
+/// left the periodic cell re-enters at the other side, its corners and neighbour-list
+/// reference moved with it (its pairs stay; detection meets each partner at its nearest
+/// image). Returns the gravity work of the jumps, −Σ m·g·w, so that the energy ledger balances
+/// the potential energy the jump changes (zero when gravity is across the periodic axes).
+pub(super) fn wrap_periodic(bodies: &mut Bodies, model: &Model) -> f64 {
+    let per = &model.periodic;
+    let g = model.params.init.gravity;
+    let mut work = 0.0;
+    for b in &mut bodies.blocks {
+        if !b.alive || b.fixed || b.master.is_some() {
+            continue;
+        }
+        let w = per.wrap(&b.position);
+        if w == Vec3::zeros() {
+            continue;
+        }
+        b.position += w;
+        b.grid_ref += w;
+        for c in &mut b.world_corners {
+            *c += w;
+        }
+        work -= b.mass * g.dot(&w);
+    }
+    work
+}
+
 /// Step 7: individual blocks whose centroid left the elimination limits are deleted and
 /// logged. Returns whether any was.
 fn eliminate_outside(
@@ -139,6 +166,9 @@ impl World {
         let work_in = integrate_blocks(&mut self.bodies, &self.model, &sk);
         self.energy.work += work_in;
         guard::check_finite(&self.model, &self.bodies, self.clock.total_cycles)?;
+        if self.model.periodic.any() {
+            self.energy.work += wrap_periodic(&mut self.bodies, &self.model);
+        }
         let t_int_end = std::time::Instant::now();
         // 5. Planes move.
         for p in &mut self.bodies.planes {
@@ -161,7 +191,7 @@ impl World {
             .contacts
             .needs_rebuild(c == 0, &self.bodies, self.model.params.skin)
         {
-            self.contacts.rebuild_pairs(&mut self.bodies, &self.model);
+            self.contacts.rebuild_pairs(&mut self.bodies, &self.model)?;
             self.timings.rebuilds += 1;
         }
         let t_ns_end = std::time::Instant::now();

@@ -20,6 +20,7 @@ use super::params::{
     Constants, ContactSpec, Damping, InitParams, LawKind, Material, MaterialSpec, Model, PairProps,
     PairTable, Params,
 };
+use super::periodic::Periodic;
 use super::plane::{Plane, PlaneBc};
 use crate::contact::CpMethod;
 use crate::geom::{Polyhedron, Vec3};
@@ -292,7 +293,18 @@ impl World {
     /// when the world has no mechanism state (see [`World::state_hash`]).
     pub(super) fn hashed_bytes(&self) -> Vec<u8> {
         let cfg = bincode::config::standard();
-        let r = if self.model.damping != Damping::default() {
+        let r = if self.model.periodic.any() {
+            bincode::serde::encode_to_vec(
+                (
+                    self.layout_base(),
+                    self.layout_mech(),
+                    self.layout_brk(),
+                    self.model.damping,
+                    self.model.periodic,
+                ),
+                cfg,
+            )
+        } else if self.model.damping != Damping::default() {
             bincode::serde::encode_to_vec(
                 (
                     self.layout_base(),
@@ -318,15 +330,16 @@ impl World {
 }
 
 impl Serialize for World {
-    /// Format version 6: the version-2 fields, then the mechanisms (version 3), then breakage
-    /// (version 4), then the damping options, LDMP and CDMP (version 6; a tuple in bincode is
-    /// its parts one after the other).
+    /// Format version 7: the version-2 fields, then the mechanisms (version 3), then breakage
+    /// (version 4), then the damping options, LDMP and CDMP (version 6), then the periodic
+    /// axes, PBND (version 7; a tuple in bincode is its parts one after the other).
     fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         (
             self.layout_base(),
             self.layout_mech(),
             self.layout_brk(),
             self.model.damping,
+            self.model.periodic,
         )
             .serialize(s)
     }
@@ -338,20 +351,30 @@ impl<'de> Deserialize<'de> for World {
     /// version 3 files no breakage.
     fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<World, D::Error> {
         let version = crate::io::restart::decoding_version();
-        let (r, m, k, ld) = if version >= 6 {
-            <(WorldRepr, MechRepr, BreakRepr, Damping)>::deserialize(d)?
+        let (r, m, k, ld, pb) = if version >= 7 {
+            <(WorldRepr, MechRepr, BreakRepr, Damping, Periodic)>::deserialize(d)?
+        } else if version >= 6 {
+            let (r, m, k, ld) = <(WorldRepr, MechRepr, BreakRepr, Damping)>::deserialize(d)?;
+            (r, m, k, ld, Periodic::default())
         } else if version >= 4 {
             let (r, m, k) = <(WorldRepr, MechRepr, BreakRepr)>::deserialize(d)?;
-            (r, m, k, Damping::default())
+            (r, m, k, Damping::default(), Periodic::default())
         } else if version == 3 {
             let (r, m) = <(WorldRepr, MechRepr)>::deserialize(d)?;
-            (r, m, BreakRepr::default(), Damping::default())
+            (
+                r,
+                m,
+                BreakRepr::default(),
+                Damping::default(),
+                Periodic::default(),
+            )
         } else {
             (
                 WorldRepr::deserialize(d)?,
                 MechRepr::default(),
                 BreakRepr::default(),
                 Damping::default(),
+                Periodic::default(),
             )
         };
         let mut slots = r.slots;
@@ -375,6 +398,7 @@ impl<'de> Deserialize<'de> for World {
                 mech: m.tables,
                 brk: k.tables,
                 damping: ld,
+                periodic: pb,
             },
             bodies: Bodies {
                 blocks: r.blocks,
@@ -468,6 +492,7 @@ impl World {
                 mech: MechTables::default(),
                 brk: BreakTables::default(),
                 damping: Damping::default(),
+                periodic: Periodic::default(),
             },
             bodies: Bodies::default(),
             contacts: Contacts {
@@ -803,6 +828,13 @@ impl World {
     /// Number of pairs in real contact.
     pub fn contact_count(&self) -> usize {
         self.contacts.contact_count()
+    }
+
+    /// PBND: per axis (x, y, z) the normal force carried across the periodic boundary
+    /// (compression positive) and the number of contacts across it; zeros where the axis is not
+    /// periodic (engine.md §4.9).
+    pub fn periodic_transfer(&self) -> [(f64, usize); 3] {
+        self.contacts.periodic_transfer(&self.bodies, &self.model)
     }
 
     /// The real contacts with their forces, in (A, B) order.

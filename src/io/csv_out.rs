@@ -45,6 +45,20 @@ pub const MECH_HEADER: [&str; 6] = [
     "max_surface_wear",
 ];
 
+/// Header of `periodic.csv` (written only where the deck makes an axis periodic, PBND;
+/// docs/engine.md §4.9): per axis the normal force the stones carry across the periodic
+/// boundary (compression positive) and the number of contacts across it.
+pub const PERIODIC_HEADER: [&str; 8] = [
+    "cycle",
+    "time",
+    "force_x",
+    "force_y",
+    "force_z",
+    "contacts_x",
+    "contacts_y",
+    "contacts_z",
+];
+
 /// Header of `shear-contacts.csv` (the shear box's held master at each print cycle, from the
 /// law's per-point forces): its contacts with x force, their summed x force, and the largest
 /// single contact's x force and share of the sum.
@@ -378,6 +392,8 @@ pub struct Histories {
     track: Vec<usize>,
     /// `mechanisms.csv`, opened at the first row with mechanisms.
     mech: Option<CsvHistory>,
+    /// `periodic.csv`, opened at the first row with a periodic axis.
+    periodic: Option<CsvHistory>,
     /// Whether `history.csv` has the [`BREAK_COLUMNS`] (from the first row with breakage on).
     history_brk: bool,
     /// The run folder, and the cycle a resumed run starts from.
@@ -400,6 +416,7 @@ impl Histories {
             },
             track: track.to_vec(),
             mech: None,
+            periodic: None,
             history_brk: false,
             out: out.to_path_buf(),
             resumed_at: None,
@@ -447,6 +464,7 @@ impl Histories {
             },
             track: track.to_vec(),
             mech: None,
+            periodic: None,
             history_brk,
             out: out.to_path_buf(),
             resumed_at: Some(cycle),
@@ -499,6 +517,29 @@ impl Histories {
                     m.plastic_work.into(),
                     m.max_plastic_overlap.into(),
                     m.max_surface_wear.into(),
+                ])?;
+            }
+        }
+        if let Some(p) = &s.periodic {
+            if self.periodic.is_none() {
+                let path = self.out.join("periodic.csv");
+                self.periodic = Some(match self.resumed_at {
+                    Some(c) if path.exists() => {
+                        CsvHistory::reopen_at_cycle(&path, &PERIODIC_HEADER, c)?
+                    }
+                    _ => CsvHistory::create(&path, &PERIODIC_HEADER)?,
+                });
+            }
+            if let Some(h) = &mut self.periodic {
+                h.append(&[
+                    s.cycle.into(),
+                    s.time.into(),
+                    p.force[0].into(),
+                    p.force[1].into(),
+                    p.force[2].into(),
+                    p.contacts[0].into(),
+                    p.contacts[1].into(),
+                    p.contacts[2].into(),
                 ])?;
             }
         }

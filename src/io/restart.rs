@@ -49,9 +49,12 @@ pub const MAGIC: &[u8; 8] = b"BLOKS3DR";
 /// Version 6 (issue 15, LDMP and CDMP) appends to the world the damping options
 /// (`engine::Damping`: the blocks' local damping α, the per-pair dashpot ratio); an older
 /// payload reads with both off.
-pub const FORMAT_VERSION: u32 = 6;
+///
+/// Version 7 (issue 19, PBND) appends to the world its periodic axes (`engine::Periodic`); an
+/// older payload reads with none.
+pub const FORMAT_VERSION: u32 = 7;
 /// The restart format versions this build reads.
-pub const READS_VERSIONS: [u32; 6] = [1, 2, 3, 4, 5, 6];
+pub const READS_VERSIONS: [u32; 7] = [1, 2, 3, 4, 5, 6, 7];
 
 thread_local! {
     static DECODING: std::cell::Cell<u32> = const { std::cell::Cell::new(FORMAT_VERSION) };

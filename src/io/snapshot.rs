@@ -244,6 +244,20 @@ pub struct Snapshot {
     /// State of breakage (BRKG), where the deck made any material breakable.
     #[serde(default)]
     pub breakage: Option<BreakMeasures>,
+    /// What crosses the periodic boundaries (PBND), where the deck made an axis periodic.
+    #[serde(default)]
+    pub periodic: Option<PeriodicMeasures>,
+}
+
+/// What the stones carry across the periodic boundaries (PBND, docs/engine.md §4.9), the row of
+/// `periodic.csv`: per axis x, y, z the normal force across the boundary (N, compression
+/// positive) and the number of contacts across it; zeros on an axis that is not periodic.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct PeriodicMeasures {
+    /// Normal force across the boundary of each axis (N).
+    pub force: [f64; 3],
+    /// Contacts across the boundary of each axis.
+    pub contacts: [u64; 3],
 }
 
 /// Measures of breakage (docs/mechanisms.md, BRKG), the extra columns of `history.csv`.
@@ -303,6 +317,7 @@ impl Snapshot {
             planes: Vec::new(),
             mech: None,
             breakage: None,
+            periodic: None,
         }
     }
 
@@ -573,6 +588,7 @@ pub(crate) mod fixture {
             }],
             mech: None,
             breakage: None,
+            periodic: None,
         }
     }
 }
