@@ -312,7 +312,10 @@ fn check_periodic_extents(model: &Model, bodies: &Bodies) -> Result<(), EngineEr
         let half = 0.5 * (hi - lo);
         if e1 + e2 + margin >= half {
             return Err(EngineError::Setup(format!(
-                "periodic axis {} (period {} m): blocks {i1} and {i2} reach {:.6e} m and {:.6e} m                  along it, which with the skin and contact tolerance ({margin:.3e} m) is not less                  than half the period ({half:.6e} m); a pair could then touch through two images.                  Make the period longer than 2·({:.6e} m)",
+                "periodic axis {} (period {} m): blocks {i1} and {i2} reach {:.6e} m and {:.6e} m \
+                 along it, which with the skin and contact tolerance ({margin:.3e} m) is not less \
+                 than half the period ({half:.6e} m); a pair could then touch through two images. \
+                 Make the period longer than 2·({:.6e} m)",
                 ["x", "y", "z"][d],
                 hi - lo,
                 e1,
