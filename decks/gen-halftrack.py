@@ -18,8 +18,9 @@ jitters of the generation lattice) into DIR instead.
 
 Choices made before running (none tuned to a result): the quick shear box's stones (45-55 mm:
 12 rounded polyhedra and a cube), dropped in BATCHES batches of 100 under gravity at -50 m/s^2
-(each batch settles before the next falls), rest at -9.81, the tie (a 0.203 x 0.203 x 0.014 m
-slice, 2446 kg/m3) placed on the surface and pressed by a constant 600 N, then 8 half-sine pulses
+(each batch settles before the next falls), rest at -9.81, a plate over the whole slice pressed
+down to 152 kPa and lifted away (COMPACTION), the tie (a 0.203 x 0.203 x 0.014 m slice,
+2446 kg/m3) placed on the surface and pressed by a constant 600 N, then 8 half-sine pulses
 of 9402 N at 5 Hz with 0.1 s rest: 120 kN on the whole tie's bearing area (2.591 x 0.203 m,
 228 kPa) taken over the slice's 0.203 x 0.203 m."""
 import random
@@ -55,9 +56,10 @@ def batch(seed, z0):
 HEAD = """// halftrack-slice-{kind}: one tie spacing of ballast under a slice of a tie at its rail seat,
 // closed along the track by {closure} (thesis 4.3 and 6.2; written by decks/gen-halftrack.py,
 // which says what each value is and why). Stages: {batches} batches of 100 stones dropped at
-// -50 m/s2, rest at -9.81, the tie placed on the surface and pressed by 600 N, then 8 half-sine
-// pulses of {pulse:.0f} N at 5 Hz with 0.1 s rest.
-// masters.csv: the tie's z (master {tie}; its settlement){walls}.
+// -50 m/s2, rest at -9.81, compaction by a plate at 152 kPa (then lifted away), the tie placed
+// on the surface and pressed by 600 N, then 8 half-sine pulses of {pulse:.0f} N at 5 Hz with
+// 0.1 s rest.
+// masters.csv: the tie's z (master {tie}; its settlement){walls}; the plate is master {plate}.
 // {measure}
 // python3 decks/halftrack-residual.py RUN_FOLDER: settlement and residual force per pulse.
 // bloks3d-library: ../libraries/shearbox-poly12.lib
@@ -124,16 +126,64 @@ SKCT
 1 2
 """
 
-TIE = """CHNG
+REST = """CHNG
 GRAVITY 0.0 0.0 -9.81
 RUNN
 20000 1000 20000 20000
-GENM
+"""
+
+# The compaction plate: 4 pieces of 0.127 x 0.203 x 0.02 m side by side along the track, one
+# rigid master covering the whole slice. Each piece is narrower than half the period, so the
+# plate may lie across a periodic boundary: the stones there meet the nearest image of the
+# piece on the other side, and the plate acts as an endless one (docs/engine.md 4.9).
+PLATE_PIECE = (0.127, 0.203, 0.02)
+COMPACTION = 152000.0  # Pa: the thesis's 100 kN over the tie spacing x half a tie (0.508 x 1.2955 m)
+PLATE_Z = FLOOR + 0.1 * BATCHES + 0.13
+
+
+def box_block(centre, size, master, mat):
+    """A GENB FILE rigid brick joining `master`: the topology of the library's unit cube
+    (prototype 12 of shearbox-poly12.lib), its 8 corners scaled to `size`."""
+    hx, hy, hz = (0.5 * v for v in size)
+    out = "2 12 8 %d 6 %d\n%.4f %.4f %.4f\n" % ((master, mat) + tuple(centre))
+    for sx, sy, sz in ((-1, -1, -1), (1, -1, -1), (1, 1, -1), (-1, 1, -1),
+                       (-1, -1, 1), (1, -1, 1), (1, 1, 1), (-1, 1, 1)):
+        out += "%.4f %.4f %.4f\n" % (sx * hx, sy * hy, sz * hz)
+    out += "4 0 3 2 1\n4 4 5 6 7\n4 0 1 5 4\n4 3 7 6 2\n4 0 4 7 3\n4 1 2 6 5\n"
+    out += "3 1 3 4\n3 0 2 5\n3 1 3 6\n3 0 2 7\n3 0 5 7\n3 1 4 6\n3 2 5 7\n3 3 4 6\n"
+    return out
+
+
+def plate(master, first_block):
+    """GENB FILE of the plate's pieces, the GENM FILE master of them pressed down by the
+    pressure BC to COMPACTION, the compaction run, then the plate lifted 0.3 m and locked."""
+    n = 4
+    out = "// compaction plate (master %d, blocks %d-%d): pieces along x, material 1\n" % (
+        master, first_block, first_block + n - 1)
+    out += "GENB\nFILE\n%d\n" % n
+    for k in range(n):
+        x = L0 + (k + 0.5) * PLATE_PIECE[0]
+        out += box_block((x, 0.4, PLATE_Z), PLATE_PIECE, master, 1)
+    area = (L1 - L0) * PLATE_PIECE[1]
+    out += "GENM\nFILE\n1\n%d %d 1 1\n" % (n, 8 * n)
+    for k in range(n):
+        out += "%d %s\n" % (first_block + k, " ".join(str(8 * k + c) for c in range(8)))
+    out += ("// x, y locked; z pressed down to %.0f Pa over %.4f m2 (13 1 = pressure BC,\n"
+            "// target stress; approach 0.5 m/s)\n" % (COMPACTION, area))
+    out += "3 1 0 0 1 0 0 0 0 1 0 1 0 1 0 0 0 13 1 2 0 0 -1 %.0f 0.5 %.4f\n" % (COMPACTION, area)
+    out += "RUNN\n30000 1000 30000 30000\n"
+    out += "MBLK\n1\n// the plate lifted 0.3 m at 1 m/s, x and y locked\n"
+    out += "1 %d 3 1 0 0 1 0 0 0 0 1 0 1 0 1 0 0 0 1 0 2 0 0 1 0.3 1.0\n" % master
+    out += "RUNN\n20000 1000 20000 20000\n"
+    return out
+
+
+TIE = """GENM
 LIBRARY
 1
 // proto mtype mattype scale r1 r2 r3 / centroid / BCs
-// tie slice (libraries/shearbox.lib master 2 at scale 0.7: 0.203 x 0.203 x 0.014 m) 1 cm above
-// the highest stone: x, y locked, z free (it settles onto the sample under its weight)
+// tie slice (libraries/shearbox.lib master 2 at scale 0.7: 0.203 x 0.203 x 0.014 m) above the
+// compacted surface, below the lifted plate: x, y locked, z free (it settles onto the sample)
 2 1 2 0.7 0 0 0
 0.4 0.4 {tie_z}
 2 1 0 0 1 0 0 0 0 1 0 1 0 1 0 0 0
@@ -154,8 +204,8 @@ RUNN
 """
 
 # Where the tie is placed: above the settled surface of BATCHES batches (0.1 + about 0.1 m per
-# batch of 100 stones in this slice) with room to spare; it falls onto the surface under its
-# weight in the 15000 cycles that follow.
+# batch of 100 stones in this slice) with room to spare, below the lifted plate; it falls onto
+# the surface under its weight in the 15000 cycles that follow.
 TIE_Z = FLOOR + 0.1 * BATCHES + 0.12
 
 
@@ -173,7 +223,12 @@ def deck(kind, seed=19):
         z0 = FLOOR + 0.0485 if b == 0 else DROP_Z + 0.1 * b
         body += genb(batch(seed + b, z0))
         body += "RUNN\n%d 1000 %d %d\n" % (BATCH_CYCLES, BATCH_CYCLES, BATCH_CYCLES)
-    tie = 2 if rigid else 0
+    body += REST
+    # Masters: the rigid deck's walls (0, 1; one block each), the plate, the tie.
+    plate_master = 2 if rigid else 0
+    first_block = (2 if rigid else 0) + 100 * BATCHES
+    body += plate(plate_master, first_block)
+    tie = plate_master + 1
     body += TIE.format(tie=tie, tie_z=round(TIE_Z, 4), pulse=PULSE)
     commands = ("GENM", "SKCT", "PBND", "CHNG", "GENB", "RUNN", "MBLK")
     # INIT and ABND, then the commands of the body.
@@ -190,6 +245,7 @@ def deck(kind, seed=19):
         batches=BATCHES,
         pulse=PULSE,
         tie=tie,
+        plate=plate_master,
         y0=Y0,
         y1=Y1,
         ncmd=ncmd,

@@ -1,20 +1,21 @@
 #!/usr/bin/env python3
 """Per load pulse of a halftrack-slice run (decks/gen-halftrack.py): the tie's settlement and the
 residual horizontal force on the transverse boundary, both read in the last quarter of the rest
-after each pulse (the pulse train starts after 140,000 cycles: 5 Hz half-sines of 0.1 s, each
+after each pulse (the pulse train starts after 190,000 cycles: 5 Hz half-sines of 0.1 s, each
 followed by 0.1 s rest).
 
     python3 decks/halftrack-residual.py RUN_FOLDER [RUN_FOLDER ...]
 
-The tie is the last master. The force is the mean x reaction of the two locked walls (the other
-masters, |fx_mean|, N) where the run has them, else periodic.csv's force_x (what the stones
+The tie is the last master, the compaction plate the one before it. The force is the mean x
+reaction of the two locked walls (the masters before the plate, |fx_mean|, N) where the run has
+them, else periodic.csv's force_x (what the stones
 carry across the periodic boundary, N). Settlement is the tie's drop since the end of the 600 N
 stage (mm)."""
 import csv
 import os
 import sys
 
-PULSE_START_CYCLE = 140000
+PULSE_START_CYCLE = 190000
 PERIOD = 0.2
 PULSES = 8
 
@@ -26,12 +27,12 @@ def rows(path):
 
 def report(run):
     masters = rows(os.path.join(run, "masters.csv"))
-    tie_id = max(r["master"] for r in masters)
-    tie = [r for r in masters if r["master"] == tie_id]
+    tie_id = max(int(r["master"]) for r in masters)
+    tie = [r for r in masters if int(r["master"]) == tie_id]
     dt = float(tie[0]["time"]) / float(tie[0]["cycle"])
     t0 = PULSE_START_CYCLE * dt
     z0 = [float(r["z"]) for r in tie if float(r["time"]) <= t0 + 1e-12][-1]
-    walls = [r for r in masters if r["master"] != tie_id]
+    walls = [r for r in masters if int(r["master"]) < tie_id - 1]
     per_path = os.path.join(run, "periodic.csv")
     periodic = rows(per_path) if os.path.exists(per_path) else []
     print("%s (%s)" % (run, "periodic boundary" if periodic else "rigid walls"))
