@@ -55,13 +55,31 @@ pub fn detect_blocks(
     let pa = PosedBlock::new(&a.shape, &a.world_corners, a.position, a.radius);
     let Some(sh) = b_shift else {
         let pb = PosedBlock::new(&b.shape, &b.world_corners, b.position, b.radius);
-        return detect_posed(a, b, &pa, &pb, warm, moved, clearance, params, out);
+        return detect_posed(
+            &pa,
+            &pb,
+            a.step_move + b.step_move,
+            warm,
+            moved,
+            clearance,
+            params,
+            out,
+        );
     };
     IMAGE_CORNERS.with_borrow_mut(|buf| {
         buf.clear();
         buf.extend(b.world_corners.iter().map(|c| c + sh));
         let pb = PosedBlock::new(&b.shape, buf, b.position + sh, b.radius);
-        detect_posed(a, b, &pa, &pb, warm, moved, clearance, params, out)
+        detect_posed(
+            &pa,
+            &pb,
+            a.step_move + b.step_move,
+            warm,
+            moved,
+            clearance,
+            params,
+            out,
+        )
     })
 }
 
@@ -70,13 +88,13 @@ thread_local! {
     static IMAGE_CORNERS: std::cell::RefCell<Vec<Vec3>> = const { std::cell::RefCell::new(Vec::new()) };
 }
 
-/// [`detect_blocks`] on the posed blocks.
+/// [`detect_blocks`] on the posed blocks; `step_moves` is the sum of both blocks' last step
+/// moves.
 #[allow(clippy::too_many_arguments)]
 fn detect_posed(
-    a: &Block,
-    b: &Block,
     pa: &PosedBlock<'_>,
     pb: &PosedBlock<'_>,
+    step_moves: f64,
     warm: &mut Option<PairHistory>,
     moved: &mut f64,
     clearance: &mut f64,
@@ -85,7 +103,7 @@ fn detect_posed(
 ) -> bool {
     let (pa, pb) = (*pa, *pb);
     let mut p = *params;
-    p.step_moves = a.step_move + b.step_move;
+    p.step_moves = step_moves;
     *moved += p.step_moves;
     // Both forms write the contact points straight into the slot's buffer; a rough update
     // that gives up leaves it untouched.

@@ -383,6 +383,28 @@ pub fn shear_contacts_row(s: &Snapshot, held: usize) -> Option<Vec<Value>> {
     ])
 }
 
+/// A history opened at its first row (`mechanisms.csv`, `periodic.csv`): created in run folder
+/// `out`, or, in a run resumed at cycle `resumed_at`, reopened there if the file exists.
+fn opened<'a>(
+    slot: &'a mut Option<CsvHistory>,
+    out: &Path,
+    resumed_at: Option<u64>,
+    name: &str,
+    header: &[&str],
+) -> io::Result<&'a mut CsvHistory> {
+    let h = match slot.take() {
+        Some(h) => h,
+        None => {
+            let path = out.join(name);
+            match resumed_at {
+                Some(c) if path.exists() => CsvHistory::reopen_at_cycle(&path, header, c)?,
+                _ => CsvHistory::create(&path, header)?,
+            }
+        }
+    };
+    Ok(slot.insert(h))
+}
+
 /// The histories of a run folder, written every NPRINT: `history.csv`, `masters.csv`,
 /// `blocks.csv` when blocks are tracked and `shear-contacts.csv` for a shear box.
 pub struct Histories {
@@ -500,48 +522,40 @@ impl Histories {
         }
         self.history.append(&row)?;
         if let Some(m) = &s.mech {
-            if self.mech.is_none() {
-                let path = self.out.join("mechanisms.csv");
-                self.mech = Some(match self.resumed_at {
-                    Some(c) if path.exists() => {
-                        CsvHistory::reopen_at_cycle(&path, &MECH_HEADER, c)?
-                    }
-                    _ => CsvHistory::create(&path, &MECH_HEADER)?,
-                });
-            }
-            if let Some(h) = &mut self.mech {
-                h.append(&[
-                    s.cycle.into(),
-                    s.time.into(),
-                    m.friction_work.into(),
-                    m.plastic_work.into(),
-                    m.max_plastic_overlap.into(),
-                    m.max_surface_wear.into(),
-                ])?;
-            }
+            let h = opened(
+                &mut self.mech,
+                &self.out,
+                self.resumed_at,
+                "mechanisms.csv",
+                &MECH_HEADER,
+            )?;
+            h.append(&[
+                s.cycle.into(),
+                s.time.into(),
+                m.friction_work.into(),
+                m.plastic_work.into(),
+                m.max_plastic_overlap.into(),
+                m.max_surface_wear.into(),
+            ])?;
         }
         if let Some(p) = &s.periodic {
-            if self.periodic.is_none() {
-                let path = self.out.join("periodic.csv");
-                self.periodic = Some(match self.resumed_at {
-                    Some(c) if path.exists() => {
-                        CsvHistory::reopen_at_cycle(&path, &PERIODIC_HEADER, c)?
-                    }
-                    _ => CsvHistory::create(&path, &PERIODIC_HEADER)?,
-                });
-            }
-            if let Some(h) = &mut self.periodic {
-                h.append(&[
-                    s.cycle.into(),
-                    s.time.into(),
-                    p.force[0].into(),
-                    p.force[1].into(),
-                    p.force[2].into(),
-                    p.contacts[0].into(),
-                    p.contacts[1].into(),
-                    p.contacts[2].into(),
-                ])?;
-            }
+            let h = opened(
+                &mut self.periodic,
+                &self.out,
+                self.resumed_at,
+                "periodic.csv",
+                &PERIODIC_HEADER,
+            )?;
+            h.append(&[
+                s.cycle.into(),
+                s.time.into(),
+                p.force[0].into(),
+                p.force[1].into(),
+                p.force[2].into(),
+                p.contacts[0].into(),
+                p.contacts[1].into(),
+                p.contacts[2].into(),
+            ])?;
         }
         for r in master_rows(s) {
             self.masters.append(&r)?;
