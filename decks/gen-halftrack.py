@@ -141,11 +141,12 @@ COMPACTION = 152000.0  # Pa: the thesis's 100 kN over the tie spacing x half a t
 PLATE_Z = FLOOR + 0.1 * BATCHES + 0.13
 
 
-def box_block(centre, size, master, mat):
-    """A GENB FILE rigid brick joining `master`: the topology of the library's unit cube
-    (prototype 12 of shearbox-poly12.lib), its 8 corners scaled to `size`."""
+def box_block(centre, size, master, mat, label=12):
+    """A GENB FILE rigid brick joining `master`: 8 corners, 6 faces, `size` across; `label` is
+    its nbtype, which for a given shape only names it in the outputs (12: the unit cube of
+    shearbox-poly12.lib)."""
     hx, hy, hz = (0.5 * v for v in size)
-    out = "2 12 8 %d 6 %d\n%.4f %.4f %.4f\n" % ((master, mat) + tuple(centre))
+    out = "2 %d 8 %d 6 %d\n%.4f %.4f %.4f\n" % ((label, master, mat) + tuple(centre))
     for sx, sy, sz in ((-1, -1, -1), (1, -1, -1), (1, 1, -1), (-1, 1, -1),
                        (-1, -1, 1), (1, -1, 1), (1, 1, 1), (-1, 1, 1)):
         out += "%.4f %.4f %.4f\n" % (sx * hx, sy * hy, sz * hz)

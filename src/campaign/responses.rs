@@ -56,7 +56,7 @@ pub const KINDS: &[(&str, &str, &str)] = &[
     (
         "lateral_resistance",
         "master axis? from_cycle? to_cycle?",
-        "a master's peak horizontal reaction |(fx_mean, fy_mean)| (axis=x or y: one component) over masters.csv (the rows from_cycle..=to_cycle), N",
+        "a master's peak horizontal reaction |(fx_mean, fy_mean)| (axis=x or y: the magnitude of one component; axis=+x, -x, +y or -y: the reaction against a push along that direction) over masters.csv (the rows from_cycle..=to_cycle), N",
     ),
     (
         "kinetic_energy_final",
@@ -134,8 +134,8 @@ pub enum Response {
     LateralResistance {
         /// The master (its id in masters.csv).
         master: u64,
-        /// One horizontal component (`x` or `y`); default: the horizontal magnitude.
-        axis: Option<char>,
+        /// Which part of the horizontal reaction; default: its magnitude.
+        axis: LateralAxis,
         /// First masters.csv cycle considered (default: the first row).
         from_cycle: Option<u64>,
         /// Last masters.csv cycle considered (default: the last row).
@@ -147,6 +147,19 @@ pub enum Response {
     Blocks,
     /// Broken mass (breakage runs only).
     BrokenMass,
+}
+
+/// The part of a master's horizontal reaction (`fx_mean`, `fy_mean`) that
+/// `lateral_resistance` takes the peak of.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum LateralAxis {
+    /// |(fx, fy)|.
+    Magnitude,
+    /// |f| of one component (0 = x, 1 = y).
+    Abs(usize),
+    /// −sign·f of one component: the reaction against a push along ±x or ±y (a tie pushed one
+    /// way; a stone wedged behind it, pushing it along, does not count as resistance).
+    Against(usize, f64),
 }
 
 /// Why a response could not be read from a run folder.
@@ -331,12 +344,16 @@ impl Response {
             }
             "lateral_resistance" => {
                 let axis = match get("axis") {
-                    None => None,
-                    Some("x") => Some('x'),
-                    Some("y") => Some('y'),
+                    None => LateralAxis::Magnitude,
+                    Some("x") => LateralAxis::Abs(0),
+                    Some("y") => LateralAxis::Abs(1),
+                    Some("+x") => LateralAxis::Against(0, 1.0),
+                    Some("-x") => LateralAxis::Against(0, -1.0),
+                    Some("+y") => LateralAxis::Against(1, 1.0),
+                    Some("-y") => LateralAxis::Against(1, -1.0),
                     Some(v) => {
                         return Err(format!(
-                            "lateral_resistance: axis: expected x or y, found `{v}`"
+                            "lateral_resistance: axis: expected x, y, +x, -x, +y or -y, found `{v}`"
                         ));
                     }
                 };
@@ -572,7 +589,7 @@ fn settlement(
 fn lateral(
     run: &Path,
     master: u64,
-    axis: Option<char>,
+    axis: LateralAxis,
     from: Option<u64>,
     to: Option<u64>,
 ) -> Result<f64, ResponseError> {
@@ -584,11 +601,12 @@ fn lateral(
         if from.is_some_and(|f| c < f as f64) || to.is_some_and(|e| c > e as f64) {
             continue;
         }
-        let (x, y) = (t.num(r, fx)?, t.num(r, fy)?);
+        let f = [t.num(r, fx)?, t.num(r, fy)?];
         let v = match axis {
-            Some('x') => x.abs(),
-            Some(_) => y.abs(),
-            None => x.hypot(y),
+            LateralAxis::Magnitude => f[0].hypot(f[1]),
+            LateralAxis::Abs(k) => f[k].abs(),
+            // The bed pushes back against the push: −F·d.
+            LateralAxis::Against(k, sign) => -sign * f[k],
         };
         best = best.max(v);
     }

@@ -124,6 +124,17 @@ fn lateral_resistance_is_the_peak_horizontal_reaction() {
         Ok(2.0)
     );
     assert_eq!(get("lateral_resistance(2, x)", d.path()), Ok(10.0));
+    // Signed: the reaction against a push along the direction, −F·d (master 2: fx −10, 2;
+    // fy 1, −2). A force along the push is not resistance.
+    assert_eq!(get("lateral_resistance(2, axis=+x)", d.path()), Ok(10.0));
+    assert_eq!(get("lateral_resistance(2, axis=-x)", d.path()), Ok(2.0));
+    assert_eq!(get("lateral_resistance(2, axis=+y)", d.path()), Ok(2.0));
+    assert_eq!(get("lateral_resistance(2, axis=-y)", d.path()), Ok(1.0));
+    // Master 0 (fy 4, 0, −1) pushed along +y from cycle 200: only the −1 row resists.
+    assert_eq!(
+        get("lateral_resistance(0, axis=+y, from_cycle=200)", d.path()),
+        Ok(1.0)
+    );
 }
 
 #[test]
@@ -264,7 +275,7 @@ fn bad_specs_say_what_was_expected() {
             "air_voids_cylinder(0.5, 0.5, x, 0, 1)",
             "r: expected a number",
         ),
-        ("lateral_resistance(master=1, axis=z)", "expected x or y"),
+        ("lateral_resistance(master=1, axis=z)", "expected x, y, +x"),
         ("blocks(x=1)", "unknown key `x`"),
         ("blocks(", "expected `)`"),
     ];

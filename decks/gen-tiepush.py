@@ -1,0 +1,274 @@
+#!/usr/bin/env python3
+"""Writes the tie lateral pull-out decks of thesis 6.3 (Fig. 6.11, Fig. 6.13): a smooth and a
+checkerboard-textured tie pushed sideways (along its length, across the track) over a bed of
+angular ballast, the lateral resistance S being the largest reaction against the push.
+
+    decks/tiepush-quick-smooth.deck      decks/tiepush-quick-textured.deck
+    decks/tiepush-rigid-bed-smooth.deck  decks/tiepush-rigid-bed-textured.deck (CI: the
+        measure on a fixed block, where it must read Coulomb's mu N)
+
+The two decks of a pair are the same text up to the tie, so with the same --seed they build the
+same bed (GENB LIBRARY draws from the run's seed), and a smooth and a textured replicate of one
+seed differ only by the texture: a paired comparison. examples/tie-pullout/ runs both as
+campaigns with replicates; tests/tiepush.rs asserts the thesis's trend on them.
+
+The procedure (thesis 6.3, steps 1-3 and 6, before any tamping):
+1. the stones are generated on a lattice and fall under gravity onto the base;
+2. the stone surfaces are made frictionless and gravity goes to 50 m/s^2: the bed compacts;
+3. the tie is placed above the bed and settles into it, still frictionless at 50 m/s^2; then
+   the friction comes back (tan 35 deg), gravity goes back to 9.81 m/s^2 and the tie is pressed
+   by its vertical load;
+4. the tie is pushed along its length at a constant speed (x held, z under the load); the
+   reaction against the push (masters.csv fy_mean) is the lateral resistance.
+The thesis compacts the bed at friction 0 by pressing a rigid plate on it; the quick deck
+compacts it by the 50 m/s^2 gravity alone (a frictionless bed levels itself) and says so here.
+
+Choices made before running (none tuned to a result), the quick deck at about half scale:
+- stones: libraries/tie-ai630.lib (AI 630, F&E 1:1, written by `bloks3d shape generate --ai 630
+  --fe 1.0 --count 6 --seed 6300`), the thesis's "AI=630, F&E 1 to 1, theta = 35 deg"; sizes
+  32-38 mm (the upper part of the No. 4 gradation, 19-38 mm: smaller stones would not fit CI);
+  Kn 2 MN/m, Ks 1 MN/m, tan 35 deg = 0.7002 between stones and between stones and tie (the thesis
+  names one surface friction; the tie's is taken equal, so the texture adds only geometry);
+- the bed: 0.28 m along the track (x) x 0.42 m across it (y), frictionless walls (the planes of
+  symmetry between ties and at the track centre, and the box end beyond the shoulder) on a
+  rough rigid base (tan 35 deg: on a frictionless floor the whole bed slides with the tie),
+  192 stones, about 0.13 m deep; the cribs beside the tie are 0.09 m wide (2.4 stones: with
+  1.5 stones the stones jam between the tie's side and the wall);
+- the tie: a 0.10 x 0.25 x 0.05 m segment (the thesis's half tie is 0.203 x 1.295 x 0.178 m),
+  2400 kg/m^3, from y = 0.13 to 0.38 (0.14 m of shoulder bed ahead of its end);
+- the texture: a checkerboard of 50 mm squares on the bottom, every other one raised by 15 mm
+  (5 of the 10 squares), the squares being blocks of the tie's master. A recess must take a
+  stone: with 25 mm squares (a first choice) the 32-38 mm stones bridged the recesses, the
+  tie bore on the raised squares alone and acted as a smooth one;
+- the contact dashpots: CDMP 0.2 (each pair damped at 0.2 of its own critical value; the
+  original's one dashpot for all pairs is over-critical for the lighter stones at this DT);
+- the load: the thesis's 5000 N on the half tie's bottom (1.295 x 0.203 m, 19.0 kPa) taken
+  over the segment's 0.10 x 0.25 m: 475 N (its weight adds);
+- the push: 25 mm at 0.02 m/s (the thesis: 0.2 m at 0.01 m/s; inertial number about 1.5e-3)."""
+import argparse
+import os
+import random
+from importlib.util import module_from_spec, spec_from_file_location
+
+_spec = spec_from_file_location("ght", __file__.replace("gen-tiepush.py", "gen-halftrack.py"))
+_ght = module_from_spec(_spec)
+_spec.loader.exec_module(_ght)
+box_block = _ght.box_block
+
+TAN35 = 0.7002
+BOX = (0.1, 0.38, 0.1, 0.52)  # x0 x1 y0 y1 (m)
+FLOOR = 0.1
+SIZE = (0.032, 0.038)  # m, uniform by count
+# The farthest corner of a tie-ai630 prototype from its centroid is at most 0.866 sieve sizes
+# (a unit-sieve prism, corners at +-0.5): 0.0329 m at 38 mm. The lattice keeps 0.035 m from the
+# walls and 0.07 m between centroids, so no two bodies start in contact.
+PITCH = 0.07
+LAYERS = 8
+TIE = {"size": (0.10, 0.25, 0.05), "y0": 0.102, "load": 475.0}
+SQUARE, RAISE = 0.05, 0.015
+TIE_BOTTOM = 0.30  # m: the tie's (or its texture's) lowest face when it is placed
+PUSH = (0.025, 0.02)  # m, m/s
+
+DT = 4.1676e-5  # s: the deck's DT (FRAC 0.1, kn 2 MN/m, BSIZMN 0.032, 26 kN/m3), run.log
+DROP_S, COMPACT_S, CONSOLIDATE_S, LOAD_S = 0.6, 0.15, 0.2, 0.1
+NPRINT = 250
+
+
+def cycles(seconds):
+    return int(round(seconds / DT))
+
+
+def lattice(seed):
+    """LAYERS layers of 4 x 6 points, jittered along x and y by up to 1 mm."""
+    rng = random.Random(seed)
+    x0, _, y0, _ = BOX
+    pts = []
+    for k in range(LAYERS):
+        z = FLOOR + 0.035 + PITCH * k
+        for j in range(6):
+            for i in range(4):
+                pts.append((x0 + 0.035 + PITCH * i + rng.uniform(-0.001, 0.001),
+                            y0 + 0.035 + PITCH * j + rng.uniform(-0.001, 0.001), z))
+    return pts
+
+
+HEAD = """// tiepush-quick-{kind}: a {what} tie segment pushed sideways over a bed of angular ballast
+// (thesis 6.3, tie lateral pull-out, Fig. 6.11 and 6.13; written by decks/gen-tiepush.py, which
+// says what each value is and why). Stages: 192 stones dropped, friction off and gravity
+// 50 m/s2 (the bed compacts), the tie placed (it settles into the frictionless bed), friction on
+// (tan 35 deg), gravity 9.81, {load:.0f} N on the tie, then the tie pushed {push_mm:.0f} mm along
+// its length (+y) at {speed} m/s.
+// masters.csv: master 0 is the tie; its fy_mean while pushed (from cycle {push_from}, the last
+// print at cycle {last}) is the reaction of the bed, the largest being the lateral resistance S:
+//   bloks3d campaign response RUN 'lateral_resistance(master=0, axis=+y, from_cycle={push_from})'
+// bloks3d-library: ../libraries/tie-ai630.lib
+{ncmd}
+INIT
+4
+// E nu gamma: 0 ballast, 1 walls, 2 tie (concrete), 3 floor (the rigid base)
+5.0e9 0.25 26000.0
+2.0e11 0.3 77000.0
+3.0e10 0.2 24000.0
+3.0e10 0.2 24000.0
+// kn ks tanphi: (0,0) ballast; (1,0) frictionless walls; (1,1); (2,0) tie on ballast; (2,1)
+// (2,2); (3,0) ballast on the rough base; (3,1) (3,2) (3,3)
+2.0e6 1.0e6 {tan}
+2.0e6 1.0e6 0.0
+2.0e6 1.0e6 0.0
+2.0e6 1.0e6 {tan}
+2.0e6 1.0e6 0.0
+2.0e6 1.0e6 0.0
+2.0e6 1.0e6 {tan}
+2.0e6 1.0e6 0.0
+2.0e6 1.0e6 0.0
+2.0e6 1.0e6 0.0
+// gravity
+0.0 0.0 -9.81
+// ESIZMN ESIZMX BSIZMN BSIZAV
+{s0} {s1} {s0} 0.035
+// gradation: uniform {mm0:.0f}-{mm1:.0f} mm
+2
+{s0} 0.0
+{s1} 1.0
+// CTDGRT GLDGRT FRAC POWER2
+0.2 0.0 0.1 1
+// IXBOXES IYBOXES IZBOXES BSIZE
+16 16 16 0.05
+ABND
+5
+// the rough base (material 3) and four frictionless walls
+3 0.2 0.3 {floor} 0 0 1 0
+1 {x0} 0.3 0.3 1 0 0 0
+1 {x1} 0.3 0.3 -1 0 0 0
+1 0.2 {y0} 0.3 0 1 0 0
+1 0.2 {y1} 0.3 0 -1 0 0
+"""
+
+
+def tie_blocks(textured):
+    """The tie's GENB FILE blocks (material 2, joining master 0): the body, and for the
+    textured tie the raised squares of the checkerboard beneath it."""
+    (lx, ly, lz), y0 = TIE["size"], TIE["y0"]
+    cx = 0.5 * (BOX[0] + BOX[1])
+    base = TIE_BOTTOM + (RAISE if textured else 0.0)
+    blocks = [box_block((cx, y0 + 0.5 * ly, base + 0.5 * lz), (lx, ly, lz), 0, 2, 0)]
+    if textured:
+        nx, ny = int(round(lx / SQUARE)), int(round(ly / SQUARE))
+        for j in range(ny):
+            for i in range(nx):
+                if (i + j) % 2 == 0:
+                    centre = (cx - 0.5 * lx + (i + 0.5) * SQUARE,
+                              y0 + (j + 0.5) * SQUARE, TIE_BOTTOM + 0.5 * RAISE)
+                    blocks.append(box_block(centre, (SQUARE, SQUARE, RAISE), 0, 2, 0))
+    return blocks
+
+
+def tie(textured, first_block):
+    blocks = tie_blocks(textured)
+    n = len(blocks)
+    what = "body and %d raised squares" % (n - 1) if textured else "body"
+    out = "// the tie (master 0, blocks %d-%d: %s), material 2\n" % (
+        first_block, first_block + n - 1, what)
+    out += "GENB\nFILE\n%d\n" % n + "".join(blocks)
+    out += "GENM\nFILE\n1\n%d %d 1 2\n" % (n, 8 * n)
+    for k in range(n):
+        out += "%d %s\n" % (first_block + k, " ".join(str(8 * k + c) for c in range(8)))
+    out += "// x, y locked, z free: it settles onto the bed\n"
+    out += "2 1 0 0 1 0 0 0 0 1 0 1 0 1 0 0 0\n"
+    return out
+
+
+def deck(textured, seed=6300):
+    kind = "textured" if textured else "smooth"
+    pts = lattice(seed)
+    load = TIE["load"]
+    body = "GENB\nLIBRARY\n%d\n0\n" % len(pts) + "".join("%.4f %.4f %.4f\n" % p for p in pts)
+    body += "// every contact damped at 0.2 of its own critical dashpot\nCDMP\n0.2\n"
+    n = cycles(DROP_S)
+    body += "// the stones fall under 9.81 m/s2\nRUNN\n%d %d %d %d\n" % (n, NPRINT, n, n)
+    n = cycles(COMPACT_S)
+    body += ("// thesis 6.3 step 2: frictionless stones (and tie), compacted at 50 m/s2\n"
+             "CHNG\nCONTACTPROP 0 0 2.0e6 1.0e6 0.0\nCHNG\nCONTACTPROP 2 0 2.0e6 1.0e6 0.0\n"
+             "CHNG\nGRAVITY 0.0 0.0 -50.0\nRUNN\n%d %d %d %d\n" % (n, NPRINT, n, n))
+    body += "// thesis 6.3 step 3: the tie placed above the bed, still frictionless at 50 m/s2\n"
+    body += tie(textured, len(pts))
+    n = cycles(CONSOLIDATE_S)
+    body += "RUNN\n%d %d %d %d\n" % (n, NPRINT, n, n)
+    body += ("// friction back (tan 35 deg), gravity 9.81, the tie pressed by its load\n"
+             "CHNG\nCONTACTPROP 0 0 2.0e6 1.0e6 %s\nCHNG\nCONTACTPROP 2 0 2.0e6 1.0e6 %s\n"
+             "CHNG\nGRAVITY 0.0 0.0 -9.81\n" % (TAN35, TAN35))
+    body += "MBLK\n1\n// x, y locked; %.0f N down on z\n" % load
+    body += "1 0 3 1 0 0 1 0 0 0 0 1 0 1 0 1 0 0 0 2 0 2 0 0 -1 %.0f 0\n" % load
+    n = cycles(LOAD_S)
+    body += "RUNN\n%d %d %d %d\n" % (n, NPRINT, n, n)
+    push_from = cycles(DROP_S) + cycles(COMPACT_S) + cycles(CONSOLIDATE_S) + n
+    dist, speed = PUSH
+    body += "MBLK\n1\n// x locked; pushed %.3f m along +y at %.3f m/s; %.0f N down on z\n" % (
+        dist, speed, load)
+    body += "1 0 3 1 0 0 1 0 0 0 0 1 0 1 0 1 0 %.3f %.3f 2 0 2 0 0 -1 %.0f 0\n" % (dist, speed, load)
+    n = cycles(dist / speed) + 2 * NPRINT
+    body += "RUNN\n%d %d %d %d\n" % (n, NPRINT, n, n)
+    last = push_from + NPRINT * (n // NPRINT)
+    commands = ("GENM", "CHNG", "GENB", "RUNN", "MBLK", "CDMP")
+    ncmd = 2 + sum(1 for line in body.splitlines() if line in commands)
+    x0, x1, y0, y1 = BOX
+    head = HEAD.format(kind=kind, what="checkerboard-textured" if textured else "smooth",
+                       load=load, push_mm=dist * 1000, speed=speed, push_from=push_from, last=last,
+                       ncmd=ncmd, tan=TAN35, s0=SIZE[0], s1=SIZE[1], mm0=SIZE[0] * 1000,
+                       mm1=SIZE[1] * 1000, floor=FLOOR, x0=x0, x1=x1, y0=y0, y1=y1)
+    return head + body
+
+
+RIGID_HEAD = """// tiepush-rigid-bed-{kind}: the {what} tie of decks/tiepush-quick-{kind}.deck pushed over a
+// fixed block instead of ballast (written by decks/gen-tiepush.py): a check of the pull-out
+// measure. The bed's reaction against the push is Coulomb's mu N (Eq. 2.10's cap, tan 35 deg
+// on the tie's weight and its {load:.0f} N) plus the original's slipping shear dashpot (1%):
+//   bloks3d campaign response RUN 'lateral_resistance(master=0, axis=+y, from_cycle=2000)'
+"""
+
+
+def rigid_bed(textured):
+    """The quick deck's INIT and walls, a fixed block for a bed (top at TIE_BOTTOM), the tie
+    on it: 2000 cycles settling, then pushed 10 mm at the quick deck's speed under its load."""
+    full = deck(textured)
+    init = full[full.index("INIT\n"):full.index("GENB\nLIBRARY")]
+    x0, x1, y0, y1 = BOX
+    bed = box_block((0.5 * (x0 + x1), 0.5 * (y0 + y1), TIE_BOTTOM - 0.025),
+                    (x1 - x0 - 0.02, y1 - y0 - 0.02, 0.05), -1, 0, 0)
+    body = "// the bed: a fixed block of ballast material (jflag 1)\nGENB\nFILE\n1\n"
+    body += "1" + bed[1:]
+    body += tie(textured, 1)
+    body += "RUNN\n2000 250 2000 2000\n"
+    load, (dist, speed) = TIE["load"], PUSH
+    body += "MBLK\n1\n// x locked; pushed 0.010 m along +y at %.3f m/s; %.0f N down on z\n" % (
+        speed, load)
+    body += "1 0 3 1 0 0 1 0 0 0 0 1 0 1 0 1 0 0.010 %.3f 2 0 2 0 0 -1 %.0f 0\n" % (speed, load)
+    n = cycles(0.010 / speed) + 2 * NPRINT
+    body += "RUNN\n%d %d %d %d\n" % (n, NPRINT, n, n)
+    ncmd = 1 + sum(1 for line in (init + body).splitlines()
+                   if line in ("ABND", "GENM", "GENB", "RUNN", "MBLK"))
+    kind = "textured" if textured else "smooth"
+    head = RIGID_HEAD.format(kind=kind, load=load,
+                             what="checkerboard-textured" if textured else "smooth")
+    return head + "%d\n" % ncmd + init + body
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--out", default="decks")
+    a = ap.parse_args()
+    for textured in (False, True):
+        path = os.path.join(a.out, "tiepush-quick-%s.deck" % ("textured" if textured else "smooth"))
+        text = deck(textured)
+        if a.out != "decks":
+            lib = os.path.relpath("libraries/tie-ai630.lib", a.out)
+            text = text.replace("../libraries/tie-ai630.lib", lib)
+        with open(path, "w") as f:
+            f.write(text)
+        path = os.path.join(a.out, "tiepush-rigid-bed-%s.deck" % ("textured" if textured else "smooth"))
+        with open(path, "w") as f:
+            f.write(rigid_bed(textured))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,89 @@
+//! The tie lateral pull-out measure of thesis §6.3 (decks/gen-tiepush.py): the smooth and the
+//! checkerboard-textured tie of the quick pull-out decks, pushed along +y over a fixed block
+//! (`decks/tiepush-rigid-bed-*.deck`), as a user runs them. On a rigid bed the reaction the
+//! measure reads (`lateral_resistance(axis=+y)`, the largest −fy_mean while pushed) must be
+//! Coulomb's μN: Eq. 2.10's cap Fs ≤ Fn·tan φ with the original's slipping shear dashpot on top
+//! (at most 1%, engine.md §4.7), N the tie's weight plus its vertical load; and the vertical
+//! reaction must carry N. The trend on ballast (textured > smooth) is not asserted: the quick
+//! bed does not show it above its replicate scatter (docs/experiments.md).
+
+use bloks3d::campaign::responses::Response;
+use std::path::Path;
+use std::process::Command;
+
+/// tan 35°, the deck's tie–ballast friction.
+const MU: f64 = 0.7002;
+/// The decks' vertical load on the tie (N).
+const LOAD: f64 = 475.0;
+/// The tie's unit weight (N/m³, INIT material 2).
+const GAMMA: f64 = 24000.0;
+
+fn value(spec: &str, out: &Path) -> f64 {
+    Response::parse(spec)
+        .unwrap()
+        .extract(out)
+        .unwrap_or_else(|e| panic!("{spec}: {}: {e}", out.display()))
+}
+
+/// Runs `decks/tiepush-rigid-bed-<kind>.deck` and returns (resistance, mean vertical reaction
+/// over the push's last 40 rows, N).
+fn pushed(kind: &str) -> (f64, f64) {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run");
+    let deck = format!(
+        "{}/decks/tiepush-rigid-bed-{kind}.deck",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let o = Command::new(env!("CARGO_BIN_EXE_bloks3d"))
+        .args(["run", &deck, "--out"])
+        .arg(&out)
+        .args(["--quiet", "--no-vtk"])
+        .output()
+        .unwrap();
+    assert!(
+        o.status.success(),
+        "{deck}: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let s = value(
+        "lateral_resistance(master=0, axis=+y, from_cycle=2000)",
+        &out,
+    );
+    let text = std::fs::read_to_string(out.join("masters.csv")).unwrap();
+    let mut lines = text.lines();
+    let head: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| head.iter().position(|h| *h == name).unwrap();
+    let (cm, cf) = (col("master"), col("fz_mean"));
+    let fz: Vec<f64> = lines
+        .map(|l| l.split(',').collect::<Vec<_>>())
+        .filter(|r| r[cm] == "0")
+        .map(|r| r[cf].parse().unwrap())
+        .collect();
+    let tail = &fz[fz.len() - 40..];
+    (s, tail.iter().sum::<f64>() / tail.len() as f64)
+}
+
+/// The tie body (0.10 × 0.25 × 0.05 m) and, for the textured tie, 5 raised squares of
+/// 0.05 × 0.05 × 0.015 m (the generator's geometry), at GAMMA.
+fn weight(textured: bool) -> f64 {
+    let body = 0.10 * 0.25 * 0.05;
+    let squares = if textured { 5.0 * 0.05 * 0.05 * 0.015 } else { 0.0 };
+    GAMMA * (body + squares)
+}
+
+#[test]
+fn the_pull_out_measure_reads_coulomb_friction_on_a_rigid_bed() {
+    for (kind, textured) in [("smooth", false), ("textured", true)] {
+        let n = LOAD + weight(textured);
+        let (s, fz) = pushed(kind);
+        eprintln!(
+            "{kind}: S = {s:.3} N, S/(mu N) = {:.5}, vertical {fz:.3} N against {n:.3} N",
+            s / (MU * n)
+        );
+        assert!((fz / n - 1.0).abs() < 1e-3, "{kind}: vertical {fz} vs {n}");
+        // Coulomb plus at most 1% slipping dashpot; the push's first rows add a transient of
+        // a few 1e-4.
+        let r = s / (MU * n);
+        assert!((0.999..=1.012).contains(&r), "{kind}: S/(mu N) = {r}");
+    }
+}
