@@ -37,11 +37,11 @@ Choices made before running (none tuned to a result), the quick deck at about ha
 - the tie: a 0.10 x 0.25 x 0.05 m segment (the thesis's half tie is 0.203 x 1.295 x 0.178 m),
   2400 kg/m^3, from y = 0.13 to 0.38 (0.14 m of shoulder bed ahead of its end);
 - the texture: a checkerboard of 50 mm squares on the bottom, every other one raised by 15 mm
-  (5 of the 10 squares), the squares being blocks of the tie's master. A recess must take a
-  stone: with 25 mm squares (a first choice) the 32-38 mm stones bridged the recesses, the
-  tie bore on the raised squares alone and acted as a smooth one;
-- the contact dashpots: CDMP 0.2 (each pair damped at 0.2 of its own critical value; the
-  original's one dashpot for all pairs is over-critical for the lighter stones at this DT);
+  (5 of the 10 squares), the squares being blocks of the tie's master. A recess must be able
+  to take a stone; the first choice, 25 mm squares raised 10 mm, could only be bridged by the
+  32-38 mm stones (its trial runs are in docs/experiments.md);
+- the contact dashpots: CDMP 0.2 (each pair damped at 0.2 of its own critical value; with the
+  original's one dashpot for all pairs a textured run stopped on the energy guard);
 - the load: the thesis's 5000 N on the half tie's bottom (1.295 x 0.203 m, 19.0 kPa) taken
   over the segment's 0.10 x 0.25 m: 475 N (its weight adds);
 - the push: 25 mm at 0.02 m/s (the thesis: 0.2 m at 0.01 m/s; inertial number about 1.5e-3)."""
