@@ -3,14 +3,16 @@
 checkerboard-textured tie pushed sideways (along its length, across the track) over a bed of
 angular ballast, the lateral resistance S being the largest reaction against the push.
 
-    decks/tiepush-quick-smooth.deck      decks/tiepush-quick-textured.deck
+    decks/tiepush-quick-smooth.deck      decks/tiepush-quick-textured.deck     (a tie with an end)
+    decks/tiepush-endless-smooth.deck    decks/tiepush-endless-textured.deck   (CI: an endless
+        tie, periodic along its length: base and cribs, no end, no shoulder)
     decks/tiepush-rigid-bed-smooth.deck  decks/tiepush-rigid-bed-textured.deck (CI: the
         measure on a fixed block, where it must read Coulomb's mu N)
 
 The two decks of a pair are the same text up to the tie, so with the same --seed they build the
 same bed (GENB LIBRARY draws from the run's seed), and a smooth and a textured replicate of one
 seed differ only by the texture: a paired comparison. examples/tie-pullout/ runs both as
-campaigns with replicates; tests/tiepush.rs asserts the thesis's trend on them.
+campaigns with replicates; tests/tiepush.rs asserts the thesis's trend on the endless pair.
 
 The procedure (thesis 6.3, steps 1-3 and 6, before any tamping):
 1. the stones are generated on a lattice and fall under gravity onto the base;
@@ -78,23 +80,34 @@ def cycles(seconds):
     return int(round(seconds / DT))
 
 
-def lattice(seed):
+# The endless variant: the tie spans a periodic axis along its length (y), PBND over
+# [ENDLESS_Y0, ENDLESS_Y1): an endless tie over an endless bed, no tie end and no shoulder. The
+# bed is 6 lattice columns across the period (pitch 0.0667 m > 2 x 0.0329 m), the tie four
+# 0.10 m pieces of one master (each well under half the period, so the stones meet the
+# nearest image of each: docs/engine.md 4.9) with 16 squares beneath it, 8 raised.
+ENDLESS_Y = (0.1, 0.5)
+ENDLESS_LOAD = 760.0  # N: 19.0 kPa over 0.10 x 0.40 m
+
+
+def lattice(seed, endless=False):
     """LAYERS layers of 4 x 6 points, jittered along x and y by up to 1 mm."""
     rng = random.Random(seed)
-    x0, _, y0, _ = BOX
+    x0, y0 = BOX[0], BOX[2]
+    pitch_y = (ENDLESS_Y[1] - ENDLESS_Y[0]) / 6 if endless else PITCH
+    first_y = ENDLESS_Y[0] + 0.5 * pitch_y if endless else y0 + 0.035
     pts = []
     for k in range(LAYERS):
         z = FLOOR + 0.035 + PITCH * k
         for j in range(6):
             for i in range(4):
                 pts.append((x0 + 0.035 + PITCH * i + rng.uniform(-0.001, 0.001),
-                            y0 + 0.035 + PITCH * j + rng.uniform(-0.001, 0.001), z))
+                            first_y + pitch_y * j + rng.uniform(-0.001, 0.001), z))
     return pts
 
 
-HEAD = """// tiepush-quick-{kind}: a {what} tie segment pushed sideways over a bed of angular ballast
+HEAD = """// tiepush-{kind}: {what} {segment} pushed sideways over a bed of angular ballast
 // (thesis 6.3, tie lateral pull-out, Fig. 6.11 and 6.13; written by decks/gen-tiepush.py, which
-// says what each value is and why). Stages: 192 stones dropped, friction off and gravity
+// says what each value is and why). Stages: {stones} stones dropped, friction off and gravity
 // 50 m/s2 (the bed compacts), the tie placed (it settles into the frictionless bed), friction on
 // (tan 35 deg), gravity 9.81, {load:.0f} N on the tie, then the tie pushed {push_mm:.0f} mm along
 // its length (+y) at {speed} m/s.
@@ -134,7 +147,9 @@ INIT
 0.2 0.0 0.1 1
 // IXBOXES IYBOXES IZBOXES BSIZE
 16 16 16 0.05
-ABND
+{walls}"""
+
+WALLS = """ABND
 5
 // the rough base (material 3) and four frictionless walls
 3 0.2 0.3 {floor} 0 0 1 0
@@ -144,14 +159,30 @@ ABND
 1 0.2 {y1} 0.3 0 -1 0 0
 """
 
+ENDLESS_WALLS = """ABND
+3
+// the rough base (material 3) and the two frictionless walls along the tie (between ties)
+3 0.2 0.3 {floor} 0 0 1 0
+1 {x0} 0.3 0.3 1 0 0 0
+1 {x1} 0.3 0.3 -1 0 0 0
+// along the tie (y) the bed and the tie repeat with period {py0} to {py1}: an endless tie
+PBND
+2 {py0} {py1}
+"""
 
-def tie_blocks(textured):
-    """The tie's GENB FILE blocks (material 2, joining master 0): the body, and for the
-    textured tie the raised squares of the checkerboard beneath it."""
+
+def tie_blocks(textured, endless=False):
+    """The tie's GENB FILE blocks (material 2, joining master 0): the body (four pieces along
+    the period when endless), and for the textured tie the raised squares of the checkerboard
+    beneath it."""
     (lx, ly, lz), y0 = TIE["size"], TIE["y0"]
+    if endless:
+        y0, ly = ENDLESS_Y[0], ENDLESS_Y[1] - ENDLESS_Y[0]
     cx = 0.5 * (BOX[0] + BOX[1])
     base = TIE_BOTTOM + (RAISE if textured else 0.0)
-    blocks = [box_block((cx, y0 + 0.5 * ly, base + 0.5 * lz), (lx, ly, lz), 0, 2, 0)]
+    pieces = 4 if endless else 1
+    blocks = [box_block((cx, y0 + (k + 0.5) * ly / pieces, base + 0.5 * lz),
+                        (lx, ly / pieces, lz), 0, 2, 0) for k in range(pieces)]
     if textured:
         nx, ny = int(round(lx / SQUARE)), int(round(ly / SQUARE))
         for j in range(ny):
@@ -163,8 +194,8 @@ def tie_blocks(textured):
     return blocks
 
 
-def tie(textured, first_block):
-    blocks = tie_blocks(textured)
+def tie(textured, first_block, endless=False):
+    blocks = tie_blocks(textured, endless)
     n = len(blocks)
     what = "body and %d raised squares" % (n - 1) if textured else "body"
     out = "// the tie (master 0, blocks %d-%d: %s), material 2\n" % (
@@ -178,10 +209,10 @@ def tie(textured, first_block):
     return out
 
 
-def deck(textured, seed=6300):
-    kind = "textured" if textured else "smooth"
-    pts = lattice(seed)
-    load = TIE["load"]
+def deck(textured, seed=6300, endless=False):
+    kind = ("endless-" if endless else "quick-") + ("textured" if textured else "smooth")
+    pts = lattice(seed, endless)
+    load = ENDLESS_LOAD if endless else TIE["load"]
     body = "GENB\nLIBRARY\n%d\n0\n" % len(pts) + "".join("%.4f %.4f %.4f\n" % p for p in pts)
     body += "// every contact damped at 0.2 of its own critical dashpot\nCDMP\n0.2\n"
     n = cycles(DROP_S)
@@ -191,7 +222,7 @@ def deck(textured, seed=6300):
              "CHNG\nCONTACTPROP 0 0 2.0e6 1.0e6 0.0\nCHNG\nCONTACTPROP 2 0 2.0e6 1.0e6 0.0\n"
              "CHNG\nGRAVITY 0.0 0.0 -50.0\nRUNN\n%d %d %d %d\n" % (n, NPRINT, n, n))
     body += "// thesis 6.3 step 3: the tie placed above the bed, still frictionless at 50 m/s2\n"
-    body += tie(textured, len(pts))
+    body += tie(textured, len(pts), endless)
     n = cycles(CONSOLIDATE_S)
     body += "RUNN\n%d %d %d %d\n" % (n, NPRINT, n, n)
     body += ("// friction back (tan 35 deg), gravity 9.81, the tie pressed by its load\n"
@@ -210,9 +241,14 @@ def deck(textured, seed=6300):
     body += "RUNN\n%d %d %d %d\n" % (n, NPRINT, n, n)
     last = push_from + NPRINT * (n // NPRINT)
     commands = ("GENM", "CHNG", "GENB", "RUNN", "MBLK", "CDMP")
-    ncmd = 2 + sum(1 for line in body.splitlines() if line in commands)
+    ncmd = (3 if endless else 2) + sum(1 for line in body.splitlines() if line in commands)
     x0, x1, y0, y1 = BOX
-    head = HEAD.format(kind=kind, what="checkerboard-textured" if textured else "smooth",
+    walls = (ENDLESS_WALLS if endless else WALLS).format(
+        floor=FLOOR, x0=x0, x1=x1, y0=y0, y1=y1, py0=ENDLESS_Y[0], py1=ENDLESS_Y[1])
+    what = ("an endless " if endless else "a ") + (
+        "checkerboard-textured" if textured else "smooth")
+    head = HEAD.format(kind=kind, what=what, walls=walls, stones=len(pts),
+                       segment="tie (periodic along its length, PBND)" if endless else "tie segment",
                        load=load, push_mm=dist * 1000, speed=speed, push_from=push_from, last=last,
                        ncmd=ncmd, tan=TAN35, s0=SIZE[0], s1=SIZE[1], mm0=SIZE[0] * 1000,
                        mm1=SIZE[1] * 1000, floor=FLOOR, x0=x0, x1=x1, y0=y0, y1=y1)
@@ -258,13 +294,14 @@ def main():
     ap.add_argument("--out", default="decks")
     a = ap.parse_args()
     for textured in (False, True):
-        path = os.path.join(a.out, "tiepush-quick-%s.deck" % ("textured" if textured else "smooth"))
-        text = deck(textured)
-        if a.out != "decks":
-            lib = os.path.relpath("libraries/tie-ai630.lib", a.out)
-            text = text.replace("../libraries/tie-ai630.lib", lib)
-        with open(path, "w") as f:
-            f.write(text)
+        for endless in (False, True):
+            kind = ("endless-" if endless else "quick-") + ("textured" if textured else "smooth")
+            text = deck(textured, endless=endless)
+            if a.out != "decks":
+                lib = os.path.relpath("libraries/tie-ai630.lib", a.out)
+                text = text.replace("../libraries/tie-ai630.lib", lib)
+            with open(os.path.join(a.out, "tiepush-%s.deck" % kind), "w") as f:
+                f.write(text)
         path = os.path.join(a.out, "tiepush-rigid-bed-%s.deck" % ("textured" if textured else "smooth"))
         with open(path, "w") as f:
             f.write(rigid_bed(textured))

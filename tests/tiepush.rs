@@ -8,6 +8,7 @@
 //! bed does not show it above its replicate scatter (docs/experiments.md).
 
 use bloks3d::campaign::responses::Response;
+use bloks3d::stats::regression::t_quantile;
 use std::path::Path;
 use std::process::Command;
 
@@ -67,7 +68,11 @@ fn pushed(kind: &str) -> (f64, f64) {
 /// 0.05 × 0.05 × 0.015 m (the generator's geometry), at GAMMA.
 fn weight(textured: bool) -> f64 {
     let body = 0.10 * 0.25 * 0.05;
-    let squares = if textured { 5.0 * 0.05 * 0.05 * 0.015 } else { 0.0 };
+    let squares = if textured {
+        5.0 * 0.05 * 0.05 * 0.015
+    } else {
+        0.0
+    };
     GAMMA * (body + squares)
 }
 
@@ -86,4 +91,72 @@ fn the_pull_out_measure_reads_coulomb_friction_on_a_rigid_bed() {
         let r = s / (MU * n);
         assert!((0.999..=1.012).contains(&r), "{kind}: S/(mu N) = {r}");
     }
+}
+
+/// Runs `examples/tie-pullout/<name>.toml` into a temporary folder and returns each member's
+/// `resistance` in replicate order.
+fn campaign(dir: &Path, name: &str) -> Vec<f64> {
+    let out = dir.join(name);
+    let file = format!(
+        "{}/examples/tie-pullout/{name}.toml",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let o = Command::new(env!("CARGO_BIN_EXE_bloks3d"))
+        .args(["campaign", &file, "--jobs", "2", "--quiet", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(
+        o.status.success(),
+        "{file}: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let text = std::fs::read_to_string(out.join("campaign.csv")).unwrap();
+    let mut lines = text.lines();
+    let head: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |n: &str| head.iter().position(|h| *h == n).unwrap();
+    let (cr, cs, cv) = (col("replicate"), col("status"), col("resistance"));
+    let mut rows: Vec<(usize, f64)> = lines
+        .map(|l| l.split(',').collect::<Vec<_>>())
+        .map(|r| {
+            assert_eq!(r[cs], "done", "{name}: {r:?}");
+            (r[cr].parse().unwrap(), r[cv].parse().unwrap())
+        })
+        .collect();
+    rows.sort_by_key(|r| r.0);
+    rows.into_iter().map(|r| r.1).collect()
+}
+
+/// Thesis §6.3 (textured tie, Fig. 6.13): a checkerboard-textured tie resists a lateral push
+/// more than a smooth one. Five pairs (seeds 6300–6304; replicate r of both campaigns is the
+/// same bed): the mean textured S exceeds the mean smooth S, and the paired one-sided t-test of
+/// the differences rejects "no effect" at 5% (t > t₀.₉₅ with 4 degrees of freedom). The
+/// criterion was fixed before the last two pairs were run; docs/experiments.md has the numbers.
+#[test]
+fn a_textured_tie_resists_a_lateral_push_more_than_a_smooth_one() {
+    let dir = tempfile::tempdir().unwrap();
+    let smooth = campaign(dir.path(), "endless-smooth");
+    let textured = campaign(dir.path(), "endless-textured");
+    assert_eq!(smooth.len(), 5);
+    assert_eq!(textured.len(), 5);
+    let n = smooth.len() as f64;
+    let d: Vec<f64> = textured.iter().zip(&smooth).map(|(t, s)| t - s).collect();
+    let mean = d.iter().sum::<f64>() / n;
+    let sd = (d.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
+    let t = mean / (sd / n.sqrt());
+    let crit = t_quantile(0.95, n - 1.0).unwrap();
+    let (ms, mt) = (
+        smooth.iter().sum::<f64>() / n,
+        textured.iter().sum::<f64>() / n,
+    );
+    eprintln!(
+        "smooth S {smooth:.0?} (mean {ms:.0} N), textured {textured:.0?} (mean {mt:.0} N), \
+         ratio {:.2}; paired t = {t:.2} against {crit:.3} (thesis: 1297 and 3537 N, ratio 2.73)",
+        mt / ms
+    );
+    assert!(mt > ms, "mean textured {mt} <= mean smooth {ms}");
+    assert!(
+        t > crit,
+        "paired t = {t} <= {crit}: no significant texture effect"
+    );
 }
