@@ -160,3 +160,64 @@ fn a_textured_tie_resists_a_lateral_push_more_than_a_smooth_one() {
         "paired t = {t} <= {crit}: no significant texture effect"
     );
 }
+
+/// The pull-out and tamping campaigns (examples/tie-pullout, examples/tamping) plan members
+/// whose decks `bloks3d check` finds valid with the member's library, so the campaigns that
+/// are not run in CI (tamping: twelve runs, 8 minutes) still start.
+#[test]
+fn the_pull_out_and_tamping_campaigns_plan_valid_decks() {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let dir = tempfile::tempdir().unwrap();
+    for (k, file) in [
+        "examples/tie-pullout/smooth.toml",
+        "examples/tie-pullout/textured.toml",
+        "examples/tie-pullout/endless-smooth.toml",
+        "examples/tie-pullout/endless-textured.toml",
+        "examples/tamping/before.toml",
+        "examples/tamping/after.toml",
+    ]
+    .iter()
+    .enumerate()
+    {
+        let out = dir.path().join(format!("plan{k}"));
+        let o = Command::new(env!("CARGO_BIN_EXE_bloks3d"))
+            .args([
+                "campaign",
+                &format!("{root}/{file}"),
+                "--slurm",
+                "--dry-run",
+                "--out",
+            ])
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert!(
+            o.status.success(),
+            "{file}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        let plan: toml::Table = std::fs::read_to_string(out.join("campaign-plan.toml"))
+            .unwrap()
+            .parse()
+            .unwrap();
+        let deck = plan["deck_name"].as_str().unwrap();
+        let members = plan["members"].as_array().unwrap();
+        assert!(!members.is_empty(), "{file}: no members");
+        for m in members {
+            let id = m["id"].as_str().unwrap();
+            let lib = m["library"].as_str().unwrap();
+            let o = Command::new(env!("CARGO_BIN_EXE_bloks3d"))
+                .arg("check")
+                .arg(out.join(id).join(deck))
+                .args(["--library", lib])
+                .output()
+                .unwrap();
+            assert!(
+                o.status.success(),
+                "{file} {id}: {}{}",
+                String::from_utf8_lossy(&o.stdout),
+                String::from_utf8_lossy(&o.stderr)
+            );
+        }
+    }
+}
