@@ -2,7 +2,7 @@
 """Writes decks/halftrack-slice-rigid.deck and decks/halftrack-slice-periodic.deck: one tie
 spacing (0.508 m along the track, x) of the ballast under a 0.203 m slice of a tie at its rail
 seat (thesis 4.3, Fig. 4.7; a strip 0.207 m wide across the track, y, between frictionless
-walls), loaded by half-sine pulses (Fig. 6.3). The two decks are the same sample and load; they
+walls, on a rough rigid base), loaded by half-sine pulses (Fig. 6.3). The two decks are the same sample and load; they
 differ only in how the slice is closed along the track:
 
 - rigid: two locked vertical walls (masters 0 and 1) at x = 0.146 and 0.654, as the thesis's
@@ -65,17 +65,22 @@ HEAD = """// halftrack-slice-{kind}: one tie spacing of ballast under a slice of
 // bloks3d-library: ../libraries/shearbox-poly12.lib
 {ncmd}
 INIT
-3
-// E nu gamma: 0 ballast, 1 walls and floor (steel), 2 tie
+4
+// E nu gamma: 0 ballast, 1 walls and plate (steel), 2 tie, 3 the rigid base (concrete)
 5.0e9 0.25 26000.0
 2.0e11 0.3 77000.0
 3.0e10 0.2 24000.0
-// kn ks tanphi: (0,0) ballast; (1,0) frictionless walls and floor; (1,1); (2,0) tie on
-// ballast; (2,1) (2,2)
+3.0e10 0.2 24000.0
+// kn ks tanphi: (0,0) ballast; (1,0) frictionless walls and plate; (1,1); (2,0) tie on
+// ballast; (2,1) (2,2); (3,0) ballast on the rough base; (3,1) (3,2) (3,3)
 2.0e7 1.0e7 0.6
 2.0e7 1.0e7 0.0
 2.0e7 1.0e7 0.0
 2.0e7 1.0e7 0.6
+2.0e7 1.0e7 0.0
+2.0e7 1.0e7 0.0
+2.0e7 1.0e7 0.6
+2.0e7 1.0e7 0.0
 2.0e7 1.0e7 0.0
 2.0e7 1.0e7 0.0
 // gravity
@@ -92,8 +97,10 @@ INIT
 16 16 32 0.05
 ABND
 3
-// floor z = 0.1 and the side walls y = {y0} and {y1} (frictionless)
-1 0.4 0.4 0.1 0 0 1 0
+// the rough base z = 0.1 (material 3, tan phi 0.6 on the stones: the concrete of the TTCI
+// bridge approach; on a frictionless floor the bed slides as a whole) and the frictionless side
+// walls y = {y0} and {y1}
+3 0.4 0.4 0.1 0 0 1 0
 1 0.4 {y0} 0.4 0 1 0 0
 1 0.4 {y1} 0.4 0 -1 0 0
 """
@@ -111,19 +118,25 @@ LIBRARY
 2 1 1 5.0 0 1.5707963267948966 0
 {w1} 0.4 0.8275
 3 1 0 0 1 0 0 0 0 1 0 1 0 1 0 0 0 1 0 2 0 0 1 0 0
-// no contacts among the steel parts and the floor (material 1) or between the tie and them
+// no contacts among the steel parts (material 1), between the tie and them, or of the base
+// (material 3) with either
 SKCT
-2
+4
 1 1
 1 2
+3 1
+3 2
 """
 
-PERIODIC = """// the slice repeats along the track (x) with the tie spacing
+PERIODIC = """// the slice repeats along the track (x) with the tie spacing; no contacts of the tie with the
+// plate (material 1) or of the base (material 3) with either
 PBND
 1 {l0} {l1}
 SKCT
-1
+3
 1 2
+3 1
+3 2
 """
 
 REST = """CHNG
