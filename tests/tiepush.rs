@@ -19,6 +19,20 @@ const LOAD: f64 = 475.0;
 /// The tie's unit weight (N/m³, INIT material 2).
 const GAMMA: f64 = 24000.0;
 
+/// Runs `bloks3d ARGS` and asserts that it succeeds, naming `label` and its output otherwise.
+fn bloks3d<S: AsRef<std::ffi::OsStr>>(label: &str, args: &[S]) {
+    let o = Command::new(env!("CARGO_BIN_EXE_bloks3d"))
+        .args(args)
+        .output()
+        .unwrap();
+    assert!(
+        o.status.success(),
+        "{label}: {}{}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    );
+}
+
 fn value(spec: &str, out: &Path) -> f64 {
     Response::parse(spec)
         .unwrap()
@@ -35,16 +49,10 @@ fn pushed(kind: &str) -> (f64, f64) {
         "{}/decks/tiepush-rigid-bed-{kind}.deck",
         env!("CARGO_MANIFEST_DIR")
     );
-    let o = Command::new(env!("CARGO_BIN_EXE_bloks3d"))
-        .args(["run", &deck, "--out"])
-        .arg(&out)
-        .args(["--quiet", "--no-vtk"])
-        .output()
-        .unwrap();
-    assert!(
-        o.status.success(),
-        "{deck}: {}",
-        String::from_utf8_lossy(&o.stderr)
+    let out_s = out.to_string_lossy().into_owned();
+    bloks3d(
+        &deck,
+        &["run", &deck, "--out", &out_s, "--quiet", "--no-vtk"],
     );
     let s = value(
         "lateral_resistance(master=0, axis=+y, from_cycle=2000)",
@@ -101,15 +109,10 @@ fn campaign(dir: &Path, name: &str) -> Vec<f64> {
         "{}/examples/tie-pullout/{name}.toml",
         env!("CARGO_MANIFEST_DIR")
     );
-    let o = Command::new(env!("CARGO_BIN_EXE_bloks3d"))
-        .args(["campaign", &file, "--jobs", "2", "--quiet", "--out"])
-        .arg(&out)
-        .output()
-        .unwrap();
-    assert!(
-        o.status.success(),
-        "{file}: {}",
-        String::from_utf8_lossy(&o.stderr)
+    let out_s = out.to_string_lossy().into_owned();
+    bloks3d(
+        &file,
+        &["campaign", &file, "--jobs", "2", "--quiet", "--out", &out_s],
     );
     let text = std::fs::read_to_string(out.join("campaign.csv")).unwrap();
     let mut lines = text.lines();
@@ -180,21 +183,10 @@ fn the_pull_out_and_tamping_campaigns_plan_valid_decks() {
     .enumerate()
     {
         let out = dir.path().join(format!("plan{k}"));
-        let o = Command::new(env!("CARGO_BIN_EXE_bloks3d"))
-            .args([
-                "campaign",
-                &format!("{root}/{file}"),
-                "--slurm",
-                "--dry-run",
-                "--out",
-            ])
-            .arg(&out)
-            .output()
-            .unwrap();
-        assert!(
-            o.status.success(),
-            "{file}: {}",
-            String::from_utf8_lossy(&o.stderr)
+        let (path, out_s) = (format!("{root}/{file}"), out.to_string_lossy().into_owned());
+        bloks3d(
+            file,
+            &["campaign", &path, "--slurm", "--dry-run", "--out", &out_s],
         );
         let plan: toml::Table = std::fs::read_to_string(out.join("campaign-plan.toml"))
             .unwrap()
@@ -206,17 +198,10 @@ fn the_pull_out_and_tamping_campaigns_plan_valid_decks() {
         for m in members {
             let id = m["id"].as_str().unwrap();
             let lib = m["library"].as_str().unwrap();
-            let o = Command::new(env!("CARGO_BIN_EXE_bloks3d"))
-                .arg("check")
-                .arg(out.join(id).join(deck))
-                .args(["--library", lib])
-                .output()
-                .unwrap();
-            assert!(
-                o.status.success(),
-                "{file} {id}: {}{}",
-                String::from_utf8_lossy(&o.stdout),
-                String::from_utf8_lossy(&o.stderr)
+            let member = out.join(id).join(deck).to_string_lossy().into_owned();
+            bloks3d(
+                &format!("{file} {id}"),
+                &["check", &member, "--library", lib],
             );
         }
     }
