@@ -159,3 +159,46 @@ fn a_textured_tie_resists_a_lateral_push_more_than_a_smooth_one() {
     );
     assert!(mt > ms, "mean textured {mt} <= mean smooth {ms}");
 }
+
+/// The pull-out and tamping campaigns (examples/tie-pullout, examples/tamping) plan members
+/// whose decks `bloks3d check` finds valid with the member's library, so the campaigns that
+/// are not run in CI (tamping: twelve runs, 8 minutes) still start.
+#[test]
+fn the_pull_out_and_tamping_campaigns_plan_valid_decks() {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let dir = tempfile::tempdir().unwrap();
+    for (k, file) in [
+        "examples/tie-pullout/smooth.toml",
+        "examples/tie-pullout/textured.toml",
+        "examples/tie-pullout/endless-smooth.toml",
+        "examples/tie-pullout/endless-textured.toml",
+        "examples/tamping/before.toml",
+        "examples/tamping/after.toml",
+    ]
+    .iter()
+    .enumerate()
+    {
+        let out = dir.path().join(format!("plan{k}"));
+        let (path, out_s) = (format!("{root}/{file}"), out.to_string_lossy().into_owned());
+        bloks3d(
+            file,
+            &["campaign", &path, "--slurm", "--dry-run", "--out", &out_s],
+        );
+        let plan: toml::Table = std::fs::read_to_string(out.join("campaign-plan.toml"))
+            .unwrap()
+            .parse()
+            .unwrap();
+        let deck = plan["deck_name"].as_str().unwrap();
+        let members = plan["members"].as_array().unwrap();
+        assert!(!members.is_empty(), "{file}: no members");
+        for m in members {
+            let id = m["id"].as_str().unwrap();
+            let lib = m["library"].as_str().unwrap();
+            let member = out.join(id).join(deck).to_string_lossy().into_owned();
+            bloks3d(
+                &format!("{file} {id}"),
+                &["check", &member, "--library", lib],
+            );
+        }
+    }
+}
