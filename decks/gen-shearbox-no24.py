@@ -19,8 +19,11 @@ test of thesis 3.2 with a sample like the laboratory's (issue 15, point 2; docs/
 - FRAC 0.1 (the quick decks' CHNG TIMESTEP 0.1): at FRAC 0.15 the first trial launched stones,
   as DT / sqrt(m_e / Kn) = 1.0 for the lightest stone pushed at its bounding radius, unstable on
   four contact points (docs/performance.md); at 0.1 it is 0.73;
-- rest under the normal load before shearing (REST, with local damping while it runs), asserted
-  by the run: it stops with an error if the sample is not at rest;
+- contact points at their true penetration (CPTD): with the original's rule a stone in a strong
+  chain flickers between one contact point and two every step, and the sample never rests;
+- rest under the normal load before shearing (REST: unbalanced-force ratio <= 0.05, kinetic
+  energy <= 5 mJ, with local damping while it runs), asserted by the run: it stops with an
+  error if the sample is not at rest;
 - shearing at 0.025 m/s (inertial number 6.5e-4 at 158 kPa, docs/shearbox.md) over 25 mm.
 
 The apparatus is the lab decks' (decks/gen-shearbox-quick.py, APPARATUS): gap 2 mm, steel-stone
@@ -61,6 +64,7 @@ FILL_ABOVE = 0.04        # compacted fill aimed above the ring's top (then trimm
 SOLIDS = 0.57            # solid fraction aimed at for the number of stones (43 % air voids)
 SHEAR = (0.025, 0.025)   # travel m, speed m/s
 BATCH_LAYERS = 19        # layers per batch of generation points (1 m)
+REST_LIMITS = (0.05, 0.005)  # REST's unbalanced-force ratio and kinetic energy (J); see deck()
 
 
 def count_cdf(per_segment=12):
@@ -203,6 +207,8 @@ def deck(kpa, name):
     cmds.append(parts[0])
     abnd, skct = ("ABND\n" + parts[1]).split("// no contacts among")
     cmds.append(abnd)
+    cmds.append("// contact points at their true penetration, so a contact's force is continuous as\n"
+                "// corners enter and leave it (docs/deck-format.md CPTD)\nCPTD\n1\n")
     cmds.append("// no contacts among" + skct)
     cmds.append("// every contact damped at %g of its own critical dashpot (the light stones are not\n"
                 "// over-damped by a dashpot sized for the average stone)\nCDMP\n%g\n" % (CDMP, CDMP))
@@ -256,12 +262,17 @@ LIBRARY
     c = cycles(0.06)
     cmds.append("// the plate comes down and takes the load\nRUNN\n%d %d %d %d\n" % (c, c // 4, c, c))
     rest_max = cycles(0.4)
+    # REST's limits (UFR, KE J). With the original's contact points the unbalanced-force ratio
+    # stayed at 0.2-0.3 whatever the damping, the time step or a locked plate: stones in the
+    # strong chains under the plate carry a contact that flickers between one point and two
+    # every step (docs/shearbox.md, "Why the sample did not come to rest"). With CPTD it
+    # reaches 0.04 within 2000 cycles.
     npr = cycles(0.005)
     cmds.append("// rest under the load (thesis 6.1: shear only once the plate's reaction equals the\n"
                 "// load), the stones' local damping on while it runs, off again for shearing\n"
                 "// REST NCYCLE_MAX NPRINT NPLOT NRESTART UFR_MAX KE_MAX\n"
                 "// (DTBK after LDMP: the damping stiffens each contact's response 1.7 times)\n"
-                "LDMP\n0.7\n" + DTBK + "REST\n%d %d %d %d 0.05 0.005\nLDMP\n0\n" % (rest_max, npr, rest_max, rest_max)
+                "LDMP\n0.7\n" + DTBK + "REST\n%d %d %d %d %g %g\nLDMP\n0\n" % ((rest_max, npr, rest_max, rest_max) + REST_LIMITS)
                 + DTBK)
     d, v = SHEAR
     steps = cycles(d / v) + 400
@@ -292,7 +303,7 @@ LIBRARY
 
 
 COMMANDS = {"INIT", "GENM", "ABND", "SKCT", "CDMP", "CHNG", "GENB", "RUNN", "EBND", "EHBK",
-            "LDMP", "REST", "MBLK", "DTBK"}
+            "LDMP", "REST", "MBLK", "DTBK", "CPTD"}
 
 
 def count_commands(cmds):

@@ -85,6 +85,7 @@ const K: LawConstants = LawConstants {
     aa3: 0.0,
     aa4: 0.0,
     power2: 1.0,
+    share_by_depth: false,
 };
 
 fn props(kn: f64) -> PairProps {

@@ -43,7 +43,7 @@ pub fn detect_pair_into(
     } else {
         ContactState::None
     };
-    finish(a, b, r, state, points)
+    finish(a, b, r, state, params.true_depth, points)
 }
 
 /// Rough update (engine.md §4.5): moves the plane using the stored nearest features, without a
@@ -87,7 +87,7 @@ pub fn rough_update_into(
     } else {
         ContactState::None
     };
-    Some(finish(a, b, r, state, points))
+    Some(finish(a, b, r, state, params.true_depth, points))
 }
 
 /// A pair's outcome without its contact points (written in place by the `_into` forms).
@@ -122,12 +122,14 @@ fn finish(
     b: &PosedBlock,
     r: PlaneResult,
     state: ContactState,
+    true_depth: bool,
     points: &mut ContactPoints,
 ) -> PlaneOutcome {
     let mut history = r.history;
     if state == ContactState::Real {
         let (ha, hb) = history.hints();
-        let (ka, kb) = points::contact_points_into(a, b, &r.plane, r.gap, ha, hb, points);
+        let (ka, kb) =
+            points::contact_points_into(a, b, &r.plane, r.gap, ha, hb, true_depth, points);
         history.kind_a = ka;
         history.kind_b = kb;
     } else {

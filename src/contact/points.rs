@@ -4,7 +4,9 @@
 //! corner–corner, corner–edge and corner–face give 1, edge–edge 1, edge–face 1–2, and
 //! face–face the clipped polygon (A's corners inside B's face, edge crossings, B's corners
 //! inside A's face). Each point's signed overlap is the mean of the two bodies' depths at the
-//! point plus gap/2, so the deepest point has overlap = gap (negative = penetration).
+//! point plus gap/2, so the deepest point has overlap = gap (negative = penetration); with
+//! CPTD it is the true penetration there, the sum of the two depths (the deepest point's is
+//! still gap).
 //! Fixed-size buffers only: no allocation.
 
 use super::support::{PosedBlock, plane_basis};
@@ -65,12 +67,15 @@ pub fn contact_points(
     hint_b: usize,
 ) -> (ContactPoints, FeatureKind, FeatureKind) {
     let mut out = ContactPoints::new();
-    let (ka, kb) = contact_points_into(a, b, plane, gap, hint_a, hint_b, &mut out);
+    let (ka, kb) = contact_points_into(a, b, plane, gap, hint_a, hint_b, false, &mut out);
     (out, ka, kb)
 }
 
 /// [`contact_points`] written into `out` (cleared first), so that the engine fills its pair
 /// slot's buffer in place instead of moving a 20-point list through the return values.
+/// `true_depth` (CPTD, engine.md §4.6) gives each point its true penetration instead of the
+/// original's mean depth plus gap/2.
+#[allow(clippy::too_many_arguments)]
 pub fn contact_points_into(
     a: &PosedBlock,
     b: &PosedBlock,
@@ -78,6 +83,7 @@ pub fn contact_points_into(
     gap: f64,
     hint_a: usize,
     hint_b: usize,
+    true_depth: bool,
     out: &mut ContactPoints,
 ) -> (FeatureKind, FeatureKind) {
     out.clear();
@@ -95,6 +101,7 @@ pub fn contact_points_into(
         u,
         w,
         gap,
+        true_depth,
         eps: 1e-9 * scale,
         out,
         seen: [[0.0; 2]; MAX_CONTACT_POINTS],
@@ -242,6 +249,8 @@ struct Builder<'a, 'b, 'o> {
     u: Vec3,
     w: Vec3,
     gap: f64,
+    /// CPTD: a point's overlap is the true penetration da + db.
+    true_depth: bool,
     eps: f64,
     out: &'o mut ContactPoints,
     seen: [P2; MAX_CONTACT_POINTS],
@@ -376,10 +385,19 @@ impl Builder<'_, '_, '_> {
         let db = self
             .height(self.b, fb, self.plane_b, q, -1.0)
             .max(0.5 * self.gap);
+        // The original's overlap is the mean of the two depths plus gap/2: equal to the true
+        // penetration da + db only where da + db = gap (the deepest point), and −|gap|/2 for a
+        // point where the surfaces just touch, so a corner entering the band brings half the
+        // deepest overlap with it. CPTD takes the true penetration (engine.md §4.6).
+        let overlap = if self.true_depth {
+            da + db
+        } else {
+            0.5 * (da + db) + 0.5 * self.gap
+        };
         let k = self.out.len();
         if self.out.push(ContactPoint {
             position: self.lift(q),
-            overlap: 0.5 * (da + db) + 0.5 * self.gap,
+            overlap,
         }) {
             self.seen[k] = q;
         }

@@ -457,3 +457,61 @@ fn rough_update_matches_full_check_when_accepted() {
         "only {accepted} of {tried} rough updates accepted"
     );
 }
+
+/// Contact points at their true depth (CPTD, engine.md §4.6), against the original's rule, on
+/// a tilted unit cube B whose bottom face rests on the top face (z = 0.5) of a 3 × 3 × 1 slab A.
+/// B is turned by θ about x, so its bottom face's low edge (y = −1/2) is sin θ below its high
+/// edge; the low edge penetrates the slab by δ. The plane is the slab's (normal +z) halfway
+/// between the deepest corners, and gap = −δ (elementary geometry). With the high edge in the
+/// band (sin θ < δ) the points are B's four bottom corners, and the true penetration of each is
+/// 0.5 − z: δ at the low edge and δ − sin θ at the high edge. The original gives the high edge
+/// the mean of the depths plus gap/2, δ − sin θ/2: half the gap as sin θ reaches δ, where the
+/// high edge leaves the band and its points vanish; the true depth goes to 0 there.
+#[test]
+fn contact_points_at_true_depth_are_continuous_as_a_corner_leaves_the_band() {
+    let slab = Polyhedron::cuboid(3.0, 3.0, 1.0).expect("slab hull");
+    let c = cube();
+    let id = Mat3::identity();
+    let ca = pose(&slab, &id, Vec3::zeros());
+    let a = block(&slab, &ca, Vec3::zeros());
+    let delta = 1e-4;
+    for frac in [0.3f64, 0.9, 0.999] {
+        let theta: f64 = (frac * delta).asin();
+        let r = rot(Vec3::x(), theta);
+        // The low edge's corners (y = −1/2 before the turn) at z = 0.5 − δ.
+        let low = (r * Vec3::new(0.0, -0.5, -0.5)).z;
+        let tb = Vec3::new(0.0, 0.0, 0.5 - delta - low);
+        let cb = pose(&c, &r, tb);
+        let b = block(&c, &cb, tb);
+        let plane = CommonPlane {
+            normal: Vec3::z(),
+            point: Vec3::new(0.0, 0.0, 0.5 - 0.5 * delta),
+        };
+        let run = |true_depth: bool| {
+            let mut out = ContactPoints::new();
+            points::contact_points_into(&a, &b, &plane, -delta, 0, 0, true_depth, &mut out);
+            let mut pts: Vec<(f64, f64)> = out.iter().map(|p| (p.position.y, p.overlap)).collect();
+            pts.sort_by(|x, y| x.0.total_cmp(&y.0));
+            pts
+        };
+        let (t, o) = (run(true), run(false));
+        assert_eq!(t.len(), 4, "θ = {theta}: {t:?}");
+        assert_eq!(o.len(), 4);
+        let s = theta.sin();
+        for k in 0..4 {
+            let high = t[k].0 > 0.0;
+            let want_true = if high { -(delta - s) } else { -delta };
+            let want_orig = if high { -(delta - 0.5 * s) } else { -delta };
+            assert!(
+                (t[k].1 - want_true).abs() < 1e-12,
+                "θ = {theta}, point {k}: true depth {} against {want_true}",
+                t[k].1
+            );
+            assert!(
+                (o[k].1 - want_orig).abs() < 1e-3 * delta,
+                "θ = {theta}, point {k}: original {} against {want_orig}",
+                o[k].1
+            );
+        }
+    }
+}

@@ -24,6 +24,9 @@ pub struct DetectParams {
     /// Rough update: the gap (absolute length, −1.1e−4·FRAC) below which large gap changes
     /// trigger a full check.
     pub rough_gap: f64,
+    /// Contact points at their true penetration (CPTD, engine.md §4.6) instead of the
+    /// original's mean of the two depths plus gap/2.
+    pub true_depth: bool,
 }
 
 impl DetectParams {
@@ -37,6 +40,7 @@ impl DetectParams {
             step_moves: 0.0,
             rough_dgap: 1e-4 * frac,
             rough_gap: -1.1e-4 * frac,
+            true_depth: false,
         }
     }
 }

@@ -354,6 +354,18 @@ impl World {
         Ok(())
     }
 
+    /// CPTD (deck-format.md CPTD, engine.md §4.6): how a contact point's overlap is measured
+    /// from the next detection on.
+    pub fn set_point_depth(&mut self, rule: super::params::PointDepth) {
+        self.model.point_depth = rule;
+        self.energy.reset();
+    }
+
+    /// The contact points' depth rule (CPTD; the original's unless a deck set it).
+    pub fn point_depth(&self) -> super::params::PointDepth {
+        self.model.point_depth
+    }
+
     /// The dashpot damping ratio per pair (CDMP; 0: the original's constants).
     pub fn pair_dashpot_ratio(&self) -> f64 {
         self.model.damping.pair_ratio

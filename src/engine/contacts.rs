@@ -364,6 +364,7 @@ pub(super) fn law_constants(model: &Model) -> LawConstants {
         aa3: k.aa3,
         aa4: k.aa4,
         power2: model.params.init.power2,
+        share_by_depth: model.point_depth == super::params::PointDepth::True,
     }
 }
 
@@ -594,6 +595,7 @@ impl Contacts {
         let mut ctx = DetectParams::new(params.consts.tolctc, params.init.frac);
         ctx.first_cycle = first_cycle;
         ctx.method = params.cp_method;
+        ctx.true_depth = model.point_depth == super::params::PointDepth::True;
         let rough = params.rough_update;
         let blocks = &bodies.blocks;
         let planes = &bodies.planes;

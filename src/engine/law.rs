@@ -39,6 +39,10 @@ pub struct LawConstants {
     pub aa4: f64,
     /// Nonlinear exponent POWER2.
     pub power2: f64,
+    /// CPTD (engine.md §4.6, §4.7): the points are at their true depth, and a stuck pair's
+    /// shear force is shared in proportion to depth, as a slipping pair's is, instead of
+    /// equally over all points (a point at the edge of the band has no depth and takes none).
+    pub share_by_depth: bool,
 }
 
 /// History a pair carries from step to step.
@@ -290,7 +294,7 @@ fn per_point<L: PairLaw>(
             continue;
         }
         let mut fn_i = law.spring(d);
-        let mut fs_i = if hist.slipped {
+        let mut fs_i = if hist.slipped || k.share_by_depth {
             fs * (d / dsum)
         } else {
             fs / npts as f64
@@ -684,6 +688,7 @@ mod tests {
         aa3: 0.0,
         aa4: 0.0,
         power2: 1.5,
+        share_by_depth: false,
     };
     const P: PairProps = PairProps {
         kn: 1e6,
@@ -755,6 +760,7 @@ mod tests {
             aa3: 3e3,
             aa4: 2e3,
             power2: 1.5,
+            share_by_depth: false,
         };
         let a = SideMotion {
             centre: Vec3::new(0.2, -0.1, 1.0),
@@ -813,6 +819,7 @@ mod tests {
             aa3: 3e3,
             aa4: 2e3,
             power2: 1.5,
+            share_by_depth: false,
         };
         let (a, b) = (still(Vec3::z()), still(-Vec3::z()));
         let mut bv = b;

@@ -67,7 +67,7 @@ pub use master::{Master, MasterControl};
 pub use master_bc::{MasterReport, MasterSlaves, MasterSpec, slave_spec};
 pub use params::{
     Constants, ContactSpec, Damping, GuardParams, InitParams, LawKind, Material, MaterialSpec,
-    PairProps, PairTable, Params,
+    PairProps, PairTable, Params, PointDepth,
 };
 pub use periodic::Periodic;
 pub use plane::{Plane, PlaneBc, PlaneMotionKind};

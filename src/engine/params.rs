@@ -79,6 +79,23 @@ pub struct Model {
     pub damping: Damping,
     /// The periodic axes (PBND, periodic.rs); none unless a deck sets them.
     pub periodic: super::periodic::Periodic,
+    /// How a contact point's overlap is measured (CPTD, engine.md §4.6); the original's unless
+    /// a deck sets it.
+    pub point_depth: PointDepth,
+}
+
+/// How the overlap of a contact point is measured (CPTD, engine.md §4.6; format version 8).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum PointDepth {
+    /// The original's: the mean of the two bodies' depths at the point plus gap/2. A corner
+    /// that enters the selection band (at exactly no penetration) brings half the deepest
+    /// point's overlap with it, so the force jumps as it enters or leaves.
+    #[default]
+    Original,
+    /// The true penetration at the point: the sum of the two bodies' depths past the common
+    /// plane (their surfaces' separation along the normal there). A corner entering the band
+    /// brings no force, so the contact force is continuous.
+    True,
 }
 
 /// The damping options of bloks3d (format version 6), both off unless a deck switches them on.

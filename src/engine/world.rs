@@ -18,7 +18,7 @@ use super::master::MasterControl;
 use super::mech::{BreakState, BreakTables, MechState, MechTables, SlotMech};
 use super::params::{
     Constants, ContactSpec, Damping, InitParams, LawKind, Material, MaterialSpec, Model, PairProps,
-    PairTable, Params,
+    PairTable, Params, PointDepth,
 };
 use super::periodic::Periodic;
 use super::plane::{Plane, PlaneBc};
@@ -330,9 +330,10 @@ impl World {
 }
 
 impl Serialize for World {
-    /// Format version 7: the version-2 fields, then the mechanisms (version 3), then breakage
+    /// Format version 8: the version-2 fields, then the mechanisms (version 3), then breakage
     /// (version 4), then the damping options, LDMP and CDMP (version 6), then the periodic
-    /// axes, PBND (version 7; a tuple in bincode is its parts one after the other).
+    /// axes, PBND (version 7), then the contact points' depth rule, CPTD (version 8; a tuple in
+    /// bincode is its parts one after the other).
     fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         (
             self.layout_base(),
@@ -340,6 +341,7 @@ impl Serialize for World {
             self.layout_brk(),
             self.model.damping,
             self.model.periodic,
+            self.model.point_depth,
         )
             .serialize(s)
     }
@@ -351,14 +353,32 @@ impl<'de> Deserialize<'de> for World {
     /// version 3 files no breakage.
     fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<World, D::Error> {
         let version = crate::io::restart::decoding_version();
-        let (r, m, k, ld, pb) = if version >= 7 {
-            <(WorldRepr, MechRepr, BreakRepr, Damping, Periodic)>::deserialize(d)?
+        let (r, m, k, ld, pb, pd) = if version >= 8 {
+            <(
+                WorldRepr,
+                MechRepr,
+                BreakRepr,
+                Damping,
+                Periodic,
+                PointDepth,
+            )>::deserialize(d)?
+        } else if version >= 7 {
+            let (r, m, k, ld, pb) =
+                <(WorldRepr, MechRepr, BreakRepr, Damping, Periodic)>::deserialize(d)?;
+            (r, m, k, ld, pb, PointDepth::Original)
         } else if version >= 6 {
             let (r, m, k, ld) = <(WorldRepr, MechRepr, BreakRepr, Damping)>::deserialize(d)?;
-            (r, m, k, ld, Periodic::default())
+            (r, m, k, ld, Periodic::default(), PointDepth::Original)
         } else if version >= 4 {
             let (r, m, k) = <(WorldRepr, MechRepr, BreakRepr)>::deserialize(d)?;
-            (r, m, k, Damping::default(), Periodic::default())
+            (
+                r,
+                m,
+                k,
+                Damping::default(),
+                Periodic::default(),
+                PointDepth::Original,
+            )
         } else if version == 3 {
             let (r, m) = <(WorldRepr, MechRepr)>::deserialize(d)?;
             (
@@ -367,6 +387,7 @@ impl<'de> Deserialize<'de> for World {
                 BreakRepr::default(),
                 Damping::default(),
                 Periodic::default(),
+                PointDepth::Original,
             )
         } else {
             (
@@ -375,6 +396,7 @@ impl<'de> Deserialize<'de> for World {
                 BreakRepr::default(),
                 Damping::default(),
                 Periodic::default(),
+                PointDepth::Original,
             )
         };
         let mut slots = r.slots;
@@ -399,6 +421,7 @@ impl<'de> Deserialize<'de> for World {
                 brk: k.tables,
                 damping: ld,
                 periodic: pb,
+                point_depth: pd,
             },
             bodies: Bodies {
                 blocks: r.blocks,
@@ -493,6 +516,7 @@ impl World {
                 brk: BreakTables::default(),
                 damping: Damping::default(),
                 periodic: Periodic::default(),
+                point_depth: PointDepth::Original,
             },
             bodies: Bodies::default(),
             contacts: Contacts {

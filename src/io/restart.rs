@@ -52,9 +52,12 @@ pub const MAGIC: &[u8; 8] = b"BLOKS3DR";
 ///
 /// Version 7 (issue 19, PBND) appends to the world its periodic axes (`engine::Periodic`); an
 /// older payload reads with none.
-pub const FORMAT_VERSION: u32 = 7;
+///
+/// Version 8 (issue 15, CPTD) appends to the world the contact points' depth rule
+/// (`engine::PointDepth`); an older payload reads with the original's.
+pub const FORMAT_VERSION: u32 = 8;
 /// The restart format versions this build reads.
-pub const READS_VERSIONS: [u32; 7] = [1, 2, 3, 4, 5, 6, 7];
+pub const READS_VERSIONS: [u32; 8] = [1, 2, 3, 4, 5, 6, 7, 8];
 
 thread_local! {
     static DECODING: std::cell::Cell<u32> = const { std::cell::Cell::new(FORMAT_VERSION) };
