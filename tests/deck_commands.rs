@@ -1324,3 +1324,32 @@ fn pbnd_valid_and_malformed() {
         "IAXIS",
     );
 }
+
+/// CPTD: `MODE` (deck-format.md CPTD), 0 or 1, after INIT; a bad or missing MODE is an error at
+/// the field's line and column.
+#[test]
+fn cptd_valid_and_malformed() {
+    for m in [0, 1] {
+        let c = ok(&format!("2\n{INIT2}CPTD\n{m}\n"));
+        let p: &bloks3d::commands::cptd::Cptd = first(&c);
+        assert_eq!(p.mode.value, m);
+    }
+    err_at(
+        &format!("2\n{INIT2}CPTD\n2\n"),
+        Dialect::Auto,
+        17,
+        1,
+        "CPTD",
+        "MODE",
+    );
+    err_at(
+        &format!("2\n{INIT2}CPTD\non\n"),
+        Dialect::Auto,
+        17,
+        1,
+        "CPTD",
+        "MODE",
+    );
+    let h = err_at("1\nCPTD\n1\n", Dialect::Auto, 2, 1, "CPTD", "order");
+    assert!(h.contains("before INIT"), "{h}");
+}

@@ -23,6 +23,14 @@ fn deck_text(name: &str) -> String {
 }
 
 fn init_of(name: &str) -> Init {
+    commands_of(name)
+        .iter()
+        .find_map(|n| n.get::<Init>())
+        .expect("INIT present")
+        .clone()
+}
+
+fn commands_of(name: &str) -> Vec<bloks3d::commands::Node> {
     let text = deck_text(name);
     let src = SourceFile::new(name, text.as_str());
     let c = registry::check(
@@ -40,11 +48,9 @@ fn init_of(name: &str) -> Init {
     assert!(errs.is_empty(), "{name}: {}", errs.join("\n"));
     c.listing
         .stages
-        .iter()
-        .flat_map(|s| &s.commands)
-        .find_map(|n| n.get::<Init>())
-        .expect("INIT present")
-        .clone()
+        .into_iter()
+        .flat_map(|s| s.commands)
+        .collect()
 }
 
 /// GENB LIBRARY draws sizes by count from the INIT gradation (docs/gradations.md), so the deck
@@ -112,6 +118,30 @@ fn no24_sample_lies_in_the_arema_24_band() {
         (p - 0.425).abs() < 0.02,
         "38.1 mm: {:.1} % passing",
         100.0 * p
+    );
+}
+
+/// The sample is prepared and rested with the contact points at their true depth (CPTD, from
+/// before the first stone), as docs/shearbox.md says it must be to come to rest.
+#[test]
+fn no24_decks_use_true_depth_contact_points_from_the_start() {
+    let cmds = commands_of("shearbox-no24.deck");
+    let cptd = cmds
+        .iter()
+        .position(|n| {
+            n.get::<bloks3d::commands::cptd::Cptd>()
+                .is_some_and(|c| c.mode.value == 1)
+        })
+        .expect("CPTD 1 in the deck");
+    let genb = cmds
+        .iter()
+        .position(|n| n.get::<bloks3d::commands::genb::Genb>().is_some())
+        .expect("GENB in the deck");
+    assert!(cptd < genb, "CPTD comes before the first stone");
+    assert!(
+        cmds.iter()
+            .any(|n| n.get::<bloks3d::commands::rest::Rest>().is_some()),
+        "the deck rests the sample before shearing"
     );
 }
 
