@@ -796,6 +796,44 @@ mod tests {
         }
     }
 
+    /// engine.md §4.7 sharing: a stuck pair (no slip, no dashpots) with points at depths 1, 3 mm
+    /// and one point just out of contact. The original's rule gives each penetrating point
+    /// Fs / 3 (the point out of contact counts), so 2/3 of the stored shear acts; with CPTD
+    /// (`share_by_depth`) the points take Fs·d_i/Σd, 1/4 and 3/4, and all of it acts.
+    #[test]
+    fn stuck_shear_is_shared_equally_or_by_depth() {
+        let start = Vec3::new(6.0, 0.0, 0.0);
+        let (a, b) = (still(Vec3::z()), still(-Vec3::z()));
+        for by_depth in [false, true] {
+            let k = LawConstants {
+                dt: 1e-4,
+                aa3: 0.0,
+                aa4: 0.0,
+                power2: 1.5,
+                share_by_depth: by_depth,
+            };
+            let g = geom(&[-1e-3, -3e-3, 1e-9]);
+            let mut h = ShearHistory {
+                shear: start,
+                slipped: false,
+            };
+            let f = LawKind::Linear.pair_force(&g, &a, &b, &P, &k, &mut h);
+            assert!(!h.slipped);
+            let pts = LawKind::Linear.point_forces(&g, &a, &b, &P, &k, &h);
+            let sx: Vec<f64> = pts.iter().map(|p| p.shear.x).collect();
+            let want = if by_depth {
+                [1.5, 4.5, 0.0]
+            } else {
+                [2.0, 2.0, 0.0]
+            };
+            for (got, w) in sx.iter().zip(want) {
+                assert!((got - w).abs() < 1e-12, "by depth {by_depth}: {sx:?}");
+            }
+            let applied: f64 = want.iter().sum();
+            assert!((f.force_a.x - applied).abs() < 1e-9, "{:?}", f.force_a);
+        }
+    }
+
     /// The per-point forces of a pair with mechanisms sum to its force bit for bit, as for the
     /// table's law (HRTZ shares the pair's force by d_i/Σd; PLST per point).
     #[test]
