@@ -3,22 +3,25 @@
 test of thesis 3.2 with a sample like the laboratory's (issue 15, point 2; docs/shearbox.md
 "A sample like the laboratory's"):
 
-- the stones of library 2 (`libraries/lib02.lib`, AI 570, the thesis's library for this test);
+- the stones of library 2 (AI 570, the thesis's library for this test), in
+  `libraries/shearbox-lib02.lib`: library 2's six prototypes with the shear box's masters;
 - the AREMA No. 24 gradation by mass: the band midpoint at 38.1 mm (42.5 % passing) and the band
   limits of the tails (0 % passing 19.1 mm, 100 % passing 63.5 mm; Table 2.1 allows 0-10 % and
   90-100 %); between the sieves the curve is linear in mass from 25.4 mm (0 %), which the band
   does not constrain (it names no 25.4 mm sieve), so the sizes run from 25.4 to 63.5 mm: a
-  smallest stone of 19.1 mm would cost 40 % more stones and a 0.6 times shorter time step;
+  smallest stone of 19.1 mm would cost 40 % more stones and a 0.65 times shorter time step;
 - the ring filled: the stones are compacted above the ring's top and trimmed there (EHBK), so
   the sample stands 80 mm above the shear plane before loading (1.26 top sizes of 63.5 mm, 2.1
   median sizes; the laboratory's 203 mm specimen had 51 mm in the ring);
-- compaction at the final stiffness (Kn 20 MN/m, Ks 10 MN/m, thesis 3.2.3) with friction 0 at
-  50 m/s2 (thesis 6.1), then friction tan 31 deg;
+- the stones dropped in batches with their friction (a frictionless cloud did not come to rest:
+  see deck()), then compacted at the final stiffness (Kn 20 MN/m, Ks 10 MN/m, thesis 3.2.3)
+  with friction 0 at 50 m/s2 (thesis 6.1), then friction tan 31 deg;
 - every contact damped at 0.2 of its own critical dashpot (CDMP), so the light stones are not
   over-damped by a dashpot sized for the average stone;
-- FRAC 0.1 (the quick decks' CHNG TIMESTEP 0.1): at FRAC 0.15 the first trial launched stones,
-  as DT / sqrt(m_e / Kn) = 1.0 for the lightest stone pushed at its bounding radius, unstable on
-  four contact points (docs/performance.md); at 0.1 it is 0.73;
+- FRAC 0.1 and DT from the stones (DTBK 1.0 4 after every GENB and after the friction change):
+  at FRAC 0.15 the first trial launched stones, as DT / sqrt(m_e / Kn) = 1.0 for the lightest
+  stone pushed at its bounding radius, unstable on four contact points (docs/performance.md),
+  and FRAC 0.1 alone (0.8) still did;
 - contact points at their true penetration (CPTD): with the original's rule a stone in a strong
   chain flickers between one contact point and two every step, and the sample never rests;
 - rest under the normal load before shearing (REST: unbalanced-force ratio <= 0.12, kinetic
@@ -287,8 +290,9 @@ LIBRARY
     head = """// {name}: the large direct shear box of thesis 3.2 with a sample like the laboratory's, {kpa} kPa
 // (bloks3d deck). Library 2 stones (AI 570), AREMA No. 24 by mass (25.4-63.5 mm), {n} stones
 // dropped in {nb} batches under 9.81 m/s2 with friction, compacted frictionless at 50 m/s2 above the ring's top, trimmed there
-// (80 mm above the shear plane), friction tan 31 deg, Kn 20 MN/m, Ks 10 MN/m throughout, CDMP {cdmp};
-// the plate pressed to {kpa} kPa (free to tilt), rest under it asserted (REST), then the lower box
+// (80 mm above the shear plane), friction tan 31 deg, Kn 20 MN/m, Ks 10 MN/m throughout, CDMP {cdmp},
+// DTBK 1.0 4, contact points at their true depth (CPTD);
+// the plate pressed to {kpa} kPa (free to tilt), rest under it asserted (REST, UFR <= {ufr:g}), then the lower box
 // sheared 25 mm at 0.025 m/s. Apparatus of docs/shearbox.md: gap {gap:.4g} mm, steel-stone friction
 // {mu:g}, ring held. OUT/shear.csv: shear and normal stress against shear displacement.
 // Written by decks/gen-shearbox-no24.py; docs/shearbox.md.
@@ -298,7 +302,7 @@ LIBRARY
 // bloks3d-library: ../libraries/shearbox-lib02.lib
 // bloks3d-shear: 0:1:0.09:2
 """.format(name=name, kpa=kpa, n=n, nb=len(batches), cdmp=CDMP, gap=GAP * 1e3, mu=STEEL_FRICTION,
-           floor=FLOOR, top="%.4f" % RING_TOP)
+           floor=FLOOR, top="%.4f" % RING_TOP, ufr=REST_LIMITS[0])
     text = head + "%d\n" % count_commands(cmds) + "".join(cmds)
     open("decks/%s.deck" % name, "w").write(text)
     return name, n, len(batches)
