@@ -19,9 +19,9 @@ test of thesis 3.2 with a sample like the laboratory's (issue 15, point 2; docs/
 - every contact damped at 0.2 of its own critical dashpot (CDMP), so the light stones are not
   over-damped by a dashpot sized for the average stone;
 - FRAC 0.1 and DT from the stones (DTBK 1.0 4 after every GENB and after the friction change):
-  at FRAC 0.15 the first trial launched stones, as DT / sqrt(m_e / Kn) = 1.0 for the lightest
-  stone pushed at its bounding radius, unstable on four contact points (docs/performance.md),
-  and FRAC 0.1 alone (0.8) still did;
+  at FRAC 0.15 the first trial stopped on the overlap guard, as DT / sqrt(m_e / Kn) = 1.0 for
+  the lightest stone pushed at its bounding radius, unstable on four contact points
+  (docs/performance.md);
 - contact points at their true penetration (CPTD): with the original's rule a stone in a strong
   chain flickers between one contact point and two every step, and the sample never rests;
 - rest under the normal load before shearing (REST: unbalanced-force ratio <= 0.12, kinetic
