@@ -270,8 +270,8 @@ LIBRARY
     # strong chains under the plate carry a contact that flickers between one point and two
     # every step (docs/shearbox.md, "Why the sample did not come to rest"). CPTD switched on
     # under the load brought it to 0.04 within 2000 cycles; a sample prepared with CPTD from the
-    # start stays at 0.09-0.16, a few stones still flickering where a contact's features change
-    # kind (an edge on an edge gives one point, an edge on a face two), so the limit is 0.12.
+    # start stays at 0.09-0.16, a few stones still flickering (an edge on a face keeps one of its
+    # two points for a step and loses it the next), so the limit is 0.12.
     npr = cycles(0.005)
     cmds.append("// rest under the load (thesis 6.1: shear only once the plate's reaction equals the\n"
                 "// load), the stones' local damping on while it runs, off again for shearing\n"
