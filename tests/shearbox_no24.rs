@@ -1,6 +1,6 @@
 //! Issue 15, point 2: the shear decks with a sample like the laboratory's
 //! (`decks/shearbox-no24*.deck`, written by `decks/gen-shearbox-no24.py`; docs/shearbox.md). A
-//! run takes about 15 minutes, so CI checks what the decks are, not what they measure: the
+//! run takes about 10 minutes, so CI checks what the decks are, not what they measure: the
 //! sample's gradation by mass lies in the AREMA No. 24 band of Table 2.1 at every sieve the band
 //! names, the stones are library 2's, and the three decks differ only in the normal stress.
 
