@@ -306,6 +306,60 @@ fn stats_envelope_takes_run_folders() {
     assert!(err.contains("shear.csv: cannot read"), "{err}");
 }
 
+/// Issue 15: `stats shear` takes a folder of run folders (a campaign's output), groups them by
+/// normal stress, and fits the same envelope as `stats envelope` (τ = 10 kPa + σ tan 40° through
+/// six runs at three stresses); the F-test against the laboratory's 44° is printed. A folder
+/// holding no run is named.
+#[test]
+fn stats_shear_summarises_a_folder_of_runs() {
+    let dir = tempfile::tempdir().unwrap();
+    let camp = dir.path().join("camp");
+    let tau = |s: f64| 10e3 + s * 40f64.to_radians().tan();
+    for (k, s) in [100e3, 100.5e3, 200e3, 201e3, 300e3, 299e3]
+        .iter()
+        .enumerate()
+    {
+        shear_folder(&camp, &format!("s{k}"), *s, tau(*s), k != 2, false);
+    }
+    let csv = dir.path().join("runs.csv");
+    let out = Command::new(env!("CARGO_BIN_EXE_bloks3d"))
+        .args(["stats", "shear", camp.to_str().unwrap(), "--csv"])
+        .arg(&csv)
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{text}{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(text.contains("runs: 6"), "{text}");
+    let env = text
+        .lines()
+        .find(|l| l.starts_with("envelope_plate:"))
+        .unwrap();
+    assert!(
+        env.contains("phi_deg 40.00") && env.contains("cohesion_kpa 10.0"),
+        "{env}"
+    );
+    // Two runs per stress, one of the 200 kPa runs without a peak.
+    let rows: Vec<&str> = text
+        .lines()
+        .skip_while(|l| !l.starts_with("sigma_plate"))
+        .skip(1)
+        .take(3)
+        .collect();
+    assert!(
+        rows[1].starts_with("200.5 2 ") && rows[1].ends_with(" 1/2"),
+        "{rows:?}"
+    );
+    assert!(text.contains("ftest_plate_phi_vs_lab: F "), "{text}");
+    assert_eq!(std::fs::read_to_string(&csv).unwrap().lines().count(), 7);
+    let (rc, _, err) = run(&["stats", "shear", dir.path().join("none").to_str().unwrap()]);
+    assert_ne!(rc, 0);
+    assert!(err.contains("none: expected a run folder"), "{err}");
+}
+
 /// Issue 18 point 14: `bloks3d plot OUT` of a shear run draws stress and dilation against the
 /// shear displacement (and skips the text column `phase` in its per-column charts).
 #[test]

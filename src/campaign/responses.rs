@@ -6,7 +6,7 @@
 //! the order listed by [`KINDS`]). Values are in the units of the run's files: Pa, m, J, s.
 
 use crate::geom::clip::{Region, clipped_volume};
-use crate::io::shear::{Peak, Phase, ShearRow, peak, read_shear_csv};
+use crate::io::shear::{Peak, Phase, ShearRow, peak, peak_row, read_shear_csv};
 use std::fmt;
 use std::path::{Path, PathBuf};
 
@@ -37,6 +37,21 @@ pub const KINDS: &[(&str, &str, &str)] = &[
         "normal_stress_mean",
         "",
         "mean shear.csv normal_stress_pa while shearing, Pa",
+    ),
+    (
+        "normal_stress_total_mean",
+        "",
+        "mean shear.csv normal_stress_total_pa while shearing (plate plus ring uplift, docs/shearbox.md), Pa",
+    ),
+    (
+        "ring_uplift_at_peak",
+        "",
+        "shear.csv ring_uplift_pa at the peak (or maximum), Pa",
+    ),
+    (
+        "largest_contact_share_at_peak",
+        "",
+        "shear.csv largest_contact_share at the peak (or maximum): the ring's largest single contact's share of its x force",
     ),
     (
         "settlement",
@@ -101,6 +116,12 @@ pub enum Response {
     },
     /// Mean normal stress while shearing.
     NormalStressMean,
+    /// Mean total normal stress (plate plus ring uplift) while shearing.
+    NormalStressTotalMean,
+    /// Ring uplift at the peak (or maximum).
+    RingUpliftAtPeak,
+    /// The ring's largest single contact's share of its x force at the peak (or maximum).
+    LargestContactShareAtPeak,
     /// A master's settlement.
     Settlement {
         /// The master (its id in masters.csv).
@@ -283,6 +304,9 @@ impl Response {
                 mm: req(num("mm")?),
             },
             "normal_stress_mean" => Response::NormalStressMean,
+            "normal_stress_total_mean" => Response::NormalStressTotalMean,
+            "ring_uplift_at_peak" => Response::RingUpliftAtPeak,
+            "largest_contact_share_at_peak" => Response::LargestContactShareAtPeak,
             "settlement" => {
                 let master = count("master")?.unwrap_or(0);
                 let at = match (count("cycle")?, num("loads")?, num("hz")?) {
@@ -386,18 +410,10 @@ impl Response {
             Response::PeakShearDisplacement => Ok(peak_shear(run)?.point().0),
             Response::PeakFound => Ok(if peak_shear(run)?.is_peak() { 1.0 } else { 0.0 }),
             Response::ShearStressAt { mm } => shear_stress_at(run, *mm),
-            Response::NormalStressMean => {
-                let (path, rows) = shear_rows(run)?;
-                let v: Vec<f64> = rows
-                    .iter()
-                    .filter(|r| r.phase == Phase::Shearing)
-                    .map(|r| r.normal_stress)
-                    .collect();
-                if v.is_empty() {
-                    return err(no_shearing(&path));
-                }
-                Ok(v.iter().sum::<f64>() / v.len() as f64)
-            }
+            Response::NormalStressMean => shearing_mean(run, |r| r.normal_stress),
+            Response::NormalStressTotalMean => shearing_mean(run, |r| r.normal_stress_total),
+            Response::RingUpliftAtPeak => at_peak(run, |r| Some(r.ring_uplift)),
+            Response::LargestContactShareAtPeak => at_peak(run, |r| r.largest_contact_share),
             Response::Settlement {
                 master,
                 at,
@@ -503,6 +519,34 @@ fn no_shearing(path: &Path) -> String {
 fn peak_shear(run: &Path) -> Result<Peak, ResponseError> {
     let (path, rows) = shear_rows(run)?;
     peak(&rows).ok_or_else(|| ResponseError(no_shearing(&path)))
+}
+
+/// The mean of one shear.csv column over the shearing rows.
+fn shearing_mean(run: &Path, f: fn(&ShearRow) -> f64) -> Result<f64, ResponseError> {
+    let (path, rows) = shear_rows(run)?;
+    let v: Vec<f64> = rows
+        .iter()
+        .filter(|r| r.phase == Phase::Shearing)
+        .map(f)
+        .collect();
+    if v.is_empty() {
+        return err(no_shearing(&path));
+    }
+    Ok(v.iter().sum::<f64>() / v.len() as f64)
+}
+
+/// One shear.csv column at the row of the peak (or maximum); an error when the file has no
+/// such column.
+fn at_peak(run: &Path, f: fn(&ShearRow) -> Option<f64>) -> Result<f64, ResponseError> {
+    let (path, rows) = shear_rows(run)?;
+    let (_, r) = peak_row(&rows).ok_or_else(|| ResponseError(no_shearing(&path)))?;
+    f(r).ok_or_else(|| {
+        ResponseError(format!(
+            "{}: the row of the peak has no value for this response (a file older than the column, \
+             or a run without shear-contacts.csv)",
+            path.display()
+        ))
+    })
 }
 
 fn shear_stress_at(run: &Path, mm: f64) -> Result<f64, ResponseError> {

@@ -295,12 +295,9 @@ pub fn shear_plot(out: &Path) -> anyhow::Result<()> {
 /// energy at the last print row before shearing starts.
 fn shear_report(out: &Path, rows: &[ShearRow], peak: &Peak) {
     let at = if peak.is_peak() { "peak" } else { "max" };
-    let (d, tau) = peak.point();
+    let (_, tau) = peak.point();
     let shearing: Vec<&ShearRow> = rows.iter().filter(|r| r.phase == Phase::Shearing).collect();
-    let Some(r) = shearing
-        .iter()
-        .find(|r| r.displacement == d && r.shear_stress == tau)
-    else {
+    let Some((_, r)) = shear::peak_row(rows) else {
         return;
     };
     if r.normal_stress > 0.0 {

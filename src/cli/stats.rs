@@ -1,12 +1,13 @@
 //! `bloks3d stats`: the thesis's analyses as `name: value` lines (and optional CSV/PNG/SVG):
 //! `envelope` (Mohr–Coulomb), `ftest` (§3.2.3, Table 3.6), `ci` (replicate intervals),
-//! `settle` (Eq. 2.2–2.6 with extrapolation), `buckle` (Eq. 6.1), `stiffness` (§2.5.3).
+//! `settle` (Eq. 2.2–2.6 with extrapolation), `buckle` (Eq. 6.1), `stiffness` (§2.5.3), `shear`
+//! (the direct shear validation summary, §3.2.3).
 //!
 //! Input CSV files have a header line; columns are chosen by header name or 1-based index.
 
 use crate::stats::plot::{Chart, Series, Style};
 use crate::stats::settle::{Law, Obs};
-use crate::stats::{buckle, ci, envelope, ftest, settle, stiffness};
+use crate::stats::{buckle, ci, envelope, ftest, settle, shear_validation, stiffness};
 use anyhow::{Context, bail};
 use std::path::{Path, PathBuf};
 
@@ -25,6 +26,9 @@ pub enum Cmd {
     Envelope(EnvelopeArgs),
     /// Regression-line comparison F-test (§3.2.3), from sums of squares or raw grouped data.
     Ftest(FtestArgs),
+    /// Direct shear validation (§3.2.3): peaks by normal stress, envelopes, and the friction
+    /// angle tested against the laboratory's and the thesis DEM's (docs/shearbox.md).
+    Shear(ShearArgs),
     /// Mean and 95% interval over replicates: spreadsheet CONFIDENCE (normal) and Student's t.
     Ci(CiArgs),
     /// Permanent-deformation laws (Eq. 2.2–2.6) fitted to settlement against cycles, extrapolated.
@@ -59,6 +63,18 @@ pub struct EnvelopeArgs {
     /// Plot (PNG, or SVG by extension).
     #[arg(long)]
     pub plot: Option<PathBuf>,
+}
+
+/// `stats shear`.
+#[derive(clap::Args)]
+pub struct ShearArgs {
+    /// Run folders (holding shear.csv), or folders of them such as a campaign's output folder
+    /// (every subfolder holding shear.csv, in name order).
+    #[arg(required = true)]
+    pub paths: Vec<PathBuf>,
+    /// Also write one row per run (name, stresses, peak, uplift, share) to this CSV.
+    #[arg(long)]
+    pub csv: Option<PathBuf>,
 }
 
 /// `stats ftest`.
@@ -196,6 +212,7 @@ pub fn run(args: Args) -> anyhow::Result<i32> {
     match args.cmd {
         Cmd::Envelope(a) => run_envelope(a),
         Cmd::Ftest(a) => run_ftest(a),
+        Cmd::Shear(a) => run_shear(a),
         Cmd::Ci(a) => run_ci(a),
         Cmd::Settle(a) => run_settle(a),
         Cmd::Buckle(a) => run_buckle(a),
@@ -413,6 +430,158 @@ fn run_envelope(a: EnvelopeArgs) -> anyhow::Result<i32> {
         };
         draw(&chart, p)?;
     }
+    Ok(0)
+}
+
+/// The run folders named by `paths`: each one holding shear.csv, or each subfolder of it that
+/// does.
+fn shear_runs(paths: &[PathBuf]) -> anyhow::Result<Vec<PathBuf>> {
+    let mut runs = Vec::new();
+    for p in paths {
+        if p.join("shear.csv").is_file() {
+            runs.push(p.clone());
+            continue;
+        }
+        let entries = std::fs::read_dir(p).map_err(|e| {
+            anyhow::anyhow!(
+                "{}: expected a run folder (holding shear.csv) or a folder of them: {e}",
+                p.display()
+            )
+        })?;
+        let mut sub: Vec<PathBuf> = entries
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|d| d.join("shear.csv").is_file())
+            .collect();
+        if sub.is_empty() {
+            bail!(
+                "{}: expected a run folder (holding shear.csv) or a folder of them, found neither",
+                p.display()
+            );
+        }
+        sub.sort();
+        runs.extend(sub);
+    }
+    Ok(runs)
+}
+
+/// One run at its peak, in kPa (docs/shearbox.md): the mean plate and total normal stress while
+/// shearing, the peak (or maximum), the ring uplift and the largest contact's share there.
+fn run_peak(run: &Path) -> anyhow::Result<shear_validation::RunPeak> {
+    use crate::io::shear::{Phase, peak_row, read_shear_csv};
+    let path = run.join("shear.csv");
+    let rows = read_shear_csv(&path).map_err(anyhow::Error::msg)?;
+    let shearing: Vec<_> = rows.iter().filter(|r| r.phase == Phase::Shearing).collect();
+    let Some((p, at)) = peak_row(&rows) else {
+        bail!(
+            "{}: no row while shearing (phase `shearing`): not a direct shear run?",
+            path.display()
+        );
+    };
+    let mean = |f: fn(&crate::io::shear::ShearRow) -> f64| {
+        shearing.iter().map(|r| f(r)).sum::<f64>() / shearing.len() as f64 / 1e3
+    };
+    Ok(shear_validation::RunPeak {
+        name: run.display().to_string(),
+        sigma_plate: mean(|r| r.normal_stress),
+        sigma_total: mean(|r| r.normal_stress_total),
+        tau: p.point().1 / 1e3,
+        peak_found: p.is_peak(),
+        uplift: at.ring_uplift / 1e3,
+        share: at.largest_contact_share,
+    })
+}
+
+fn print_comparison(label: &str, c: &shear_validation::EnvelopeComparison) {
+    let (w, o) = (&c.with_cohesion, &c.no_cohesion);
+    println!(
+        "envelope_{label}: phi_deg {:.2} (95%: {:.1} to {:.1}) cohesion_kpa {:.1} r2 {:.3} | through the origin: phi_deg {:.2}",
+        w.phi_deg, c.phi_interval_deg.0, c.phi_interval_deg.1, w.cohesion, w.r2, o.phi_deg
+    );
+    for (who, t) in [("lab", &c.vs_lab), ("thesis_dem", &c.vs_thesis_dem)] {
+        println!(
+            "ftest_{label}_phi_vs_{who}: F {:.4} on ({}, {}) df, p {:.4} ({} at 5%)",
+            t.f,
+            t.df_num,
+            t.df_den,
+            t.p,
+            if t.p < 0.05 {
+                "the friction angles differ"
+            } else {
+                "no difference shown"
+            }
+        );
+    }
+}
+
+fn run_shear(a: ShearArgs) -> anyhow::Result<i32> {
+    use shear_validation::*;
+    let runs: Vec<RunPeak> = shear_runs(&a.paths)?
+        .iter()
+        .map(|r| run_peak(r))
+        .collect::<anyhow::Result<_>>()?;
+    if let Some(path) = &a.csv {
+        let mut w = csv::Writer::from_path(path)
+            .map_err(|e| anyhow::anyhow!("{}: cannot write: {e}", path.display()))?;
+        w.write_record([
+            "run",
+            "sigma_plate_kpa",
+            "sigma_total_kpa",
+            "tau_peak_kpa",
+            "peak_found",
+            "ring_uplift_at_peak_kpa",
+            "largest_contact_share_at_peak",
+        ])?;
+        for r in &runs {
+            w.write_record([
+                r.name.clone(),
+                format!("{}", r.sigma_plate),
+                format!("{}", r.sigma_total),
+                format!("{}", r.tau),
+                format!("{}", u8::from(r.peak_found)),
+                format!("{}", r.uplift),
+                r.share.map_or(String::new(), |s| format!("{s}")),
+            ])?;
+        }
+        w.flush()?;
+    }
+    let v = validate(&runs)?;
+    println!("units: kPa");
+    println!("runs: {}", runs.len());
+    println!(
+        "sigma_plate n tau_peak_mean ±t95 tau/sigma_plate sigma_total tau/sigma_total ring_uplift largest_share_max peaks_found"
+    );
+    for g in &v.groups {
+        println!(
+            "{:.1} {} {:.1} {} {:.3} {:.1} {:.3} {:.1} {} {}/{}",
+            g.sigma_plate,
+            g.n,
+            g.tau_mean,
+            g.tau_half_width.map_or("-".into(), |h| format!("{h:.1}")),
+            g.ratio_plate,
+            g.sigma_total,
+            g.ratio_total,
+            g.uplift,
+            g.share_max.map_or("-".into(), |s| format!("{s:.3}")),
+            g.peaks_found,
+            g.n
+        );
+    }
+    print_comparison("plate", &v.plate);
+    print_comparison("total", &v.total);
+    let dem = thesis_dem_line();
+    println!(
+        "reference_lab: phi_deg {LAB_PHI_DEG} r2 {LAB_R2} tests {LAB_TESTS} tan_phi {:.3} (§3.2.1; Table 3.6 residual SS {LAB_SS_RESIDUAL} on 9 df)",
+        LAB_PHI_DEG.to_radians().tan()
+    );
+    println!(
+        "reference_thesis_dem: phi_deg {:.2} r2 {:.3} runs {} (from Table 3.6's sums, 6 replicates at 158, 248, 317 kPa); its Table 3.6 test against the lab: F {TABLE_3_6_F}, p {TABLE_3_6_P}",
+        dem.slope.atan().to_degrees(),
+        DEM_SS_REGRESSION / DEM_SS_TOTAL,
+        dem.n
+    );
+    println!(
+        "note: the ftest rows compare friction angles (parallel lines, cohesions free); the thesis's test of coincident lines needs the laboratory's mean stresses, which it does not print"
+    );
     Ok(0)
 }
 

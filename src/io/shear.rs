@@ -471,6 +471,17 @@ pub fn peak(rows: &[ShearRow]) -> Option<Peak> {
     shear_peak(&pts)
 }
 
+/// The peak of the shearing rows and the row it is read at (the first row with that
+/// displacement and stress); `None` when no row is shearing.
+pub fn peak_row(rows: &[ShearRow]) -> Option<(Peak, &ShearRow)> {
+    let p = peak(rows)?;
+    let (d, tau) = p.point();
+    let r = rows
+        .iter()
+        .find(|r| r.phase == Phase::Shearing && r.displacement == d && r.shear_stress == tau)?;
+    Some((p, r))
+}
+
 /// `largest_share` by cycle from `shear-contacts.csv` (empty when the file is absent).
 fn read_shares(out: &Path) -> std::io::Result<BTreeMap<u64, f64>> {
     let path = out.join("shear-contacts.csv");

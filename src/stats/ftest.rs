@@ -134,3 +134,83 @@ pub fn compare_lines(
         test,
     })
 }
+
+/// A straight line with intercept known only by what a report prints: the number of points, the
+/// slope, Sxx = Σ(x − x̄)² and the residual sum of squares (df n − 2). Enough for the test of
+/// equal slopes ([`parallel`]); not for the test of coincident lines, which also needs x̄ and ȳ.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LineSummary {
+    /// Number of points.
+    pub n: usize,
+    /// Least-squares slope.
+    pub slope: f64,
+    /// Σ(x − x̄)².
+    pub sxx: f64,
+    /// Residual sum of squares.
+    pub sse: f64,
+}
+
+impl LineSummary {
+    /// The summary of the least-squares line through the points.
+    pub fn of_points(x: &[f64], y: &[f64]) -> Result<Self, StatsError> {
+        let line = Line::fit(x, y)?;
+        let mean = x.iter().sum::<f64>() / x.len() as f64;
+        Ok(Self {
+            n: x.len(),
+            slope: line.slope,
+            sxx: x.iter().map(|v| (v - mean).powi(2)).sum(),
+            sse: line.ols.sse,
+        })
+    }
+
+    /// From a regression ANOVA as printed (Table 3.6: regression and residual sums of squares)
+    /// and the line's slope: the regression sum of squares is slope² · Sxx.
+    pub fn from_anova(
+        n: usize,
+        slope: f64,
+        ss_regression: f64,
+        ss_residual: f64,
+    ) -> Result<Self, StatsError> {
+        if n < 3 || slope == 0.0 || ss_regression <= 0.0 || ss_residual < 0.0 {
+            return invalid(format!(
+                "need n ≥ 3, a non-zero slope and SSR > 0, SSE ≥ 0; found n = {n}, slope = \
+                 {slope}, SSR = {ss_regression}, SSE = {ss_residual}"
+            ));
+        }
+        Ok(Self {
+            n,
+            slope,
+            sxx: ss_regression / (slope * slope),
+            sse: ss_residual,
+        })
+    }
+}
+
+/// The test of parallel lines (Neter et al. 1974, the comparison of §3.2.3 restricted to the
+/// slopes): the full model fits each group its own line, the reduced model one common slope
+/// with each group's own intercept. SSE(F) = Σ SSEᵢ on Σ(nᵢ − 2) df; SSE(R) = SSE(F) +
+/// Σ Sxxᵢ bᵢ² − (Σ Sxxᵢ bᵢ)² / Σ Sxxᵢ on one more df per extra group. For Mohr–Coulomb
+/// envelopes it asks whether the friction angles differ, whatever the cohesions.
+pub fn parallel(groups: &[LineSummary]) -> Result<FTest, StatsError> {
+    if groups.len() < 2 {
+        return invalid(format!("need at least 2 lines, found {}", groups.len()));
+    }
+    if let Some(g) = groups.iter().find(|g| g.n < 3 || g.sxx <= 0.0) {
+        return invalid(format!(
+            "each line needs n ≥ 3 and Sxx > 0; found n = {}, Sxx = {}",
+            g.n, g.sxx
+        ));
+    }
+    let sse_full: f64 = groups.iter().map(|g| g.sse).sum();
+    let df_full: usize = groups.iter().map(|g| g.n - 2).sum();
+    let sxx: f64 = groups.iter().map(|g| g.sxx).sum();
+    let sxy: f64 = groups.iter().map(|g| g.sxx * g.slope).sum();
+    let sbb: f64 = groups.iter().map(|g| g.sxx * g.slope * g.slope).sum();
+    let sse_reduced = sse_full + (sbb - sxy * sxy / sxx).max(0.0);
+    from_sums(
+        sse_full,
+        df_full as f64,
+        sse_reduced,
+        (df_full + groups.len() - 1) as f64,
+    )
+}

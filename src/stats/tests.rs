@@ -297,3 +297,96 @@ fn settlement_laws() {
     assert!((a.pi.1 / a.pi.0) > (near.pi.1 / near.pi.0));
     assert!(Law::parse("power").unwrap() == Law::Power && Law::parse("x").is_err());
 }
+
+/// The parallel-lines test from line summaries equals the general linear test on the raw data:
+/// the reduced model (each group its intercept, one common slope) fitted directly by least
+/// squares, Neter et al. 1974 (the test behind §3.2.3).
+#[test]
+fn parallel_lines_from_summaries_equal_the_common_slope_fit() {
+    let a_x = [158.0, 158.0, 248.0, 248.0, 317.0, 317.0, 317.0];
+    let a_y = [170.0, 140.0, 250.0, 231.0, 300.0, 322.0, 315.0];
+    let b_x = [150.0, 160.0, 240.0, 250.0, 310.0, 320.0];
+    let b_y = [120.0, 165.0, 300.0, 260.0, 380.0, 372.0];
+    let sa = ftest::LineSummary::of_points(&a_x, &a_y).unwrap();
+    let sb = ftest::LineSummary::of_points(&b_x, &b_y).unwrap();
+    let t = ftest::parallel(&[sa.clone(), sb.clone()]).unwrap();
+    // The reduced model: columns (group a, group b, x).
+    let mut rows = Vec::new();
+    let mut y = Vec::new();
+    for (x, v) in a_x.iter().zip(&a_y) {
+        rows.push(vec![1.0, 0.0, *x]);
+        y.push(*v);
+    }
+    for (x, v) in b_x.iter().zip(&b_y) {
+        rows.push(vec![0.0, 1.0, *x]);
+        y.push(*v);
+    }
+    let reduced = regression::Ols::fit(&rows, &y, false).unwrap();
+    assert_eq!(reduced.df, 10);
+    let sse_full = sa.sse + sb.sse;
+    let f = (reduced.sse - sse_full) / (sse_full / 9.0);
+    assert!((t.f - f).abs() < 1e-9 * f.max(1.0), "{} vs {f}", t.f);
+    assert_eq!((t.df_num, t.df_den), (1.0, 9.0));
+    // The same line twice: no difference in slope.
+    let same = ftest::parallel(&[sa.clone(), sa]).unwrap();
+    assert!(same.f.abs() < 1e-12 && (same.p - 1.0).abs() < 1e-12);
+    assert!(ftest::parallel(&[sb]).is_err());
+}
+
+/// Table 3.6 and §3.2.1: the laboratory line (11 tests, φ = 44°, SSR 60664.4, SSE 4881.622)
+/// and the thesis DEM line (18 runs, 6 at each of 158, 248, 317 kPa, SSR 79548.19, SSE
+/// 50735.59) as summaries. The DEM's R² and slope follow from its sums alone; the two-group
+/// test of equal slopes in its closed form, (b₁ − b₂)² / (s² (1/Sxx₁ + 1/Sxx₂)).
+#[test]
+fn lab_and_thesis_dem_envelopes_from_table_3_6() {
+    use shear_validation::*;
+    let lab = lab_line();
+    let dem = thesis_dem_line();
+    assert_eq!((lab.n, dem.n), (11, 18));
+    // 6 × (83² + 7² + 76²) kPa² about the mean 241 kPa.
+    assert!((dem.sxx - 76284.0).abs() < 1e-9);
+    assert!((DEM_SS_REGRESSION / DEM_SS_TOTAL - 0.6106).abs() < 1e-4);
+    let dem_phi = dem.slope.atan().to_degrees();
+    assert!((dem_phi - 45.60).abs() < 0.01, "{dem_phi}");
+    assert!((lab.sxx - 60664.4 / 44f64.to_radians().tan().powi(2)).abs() < 1e-9);
+    let s2 = (LAB_SS_RESIDUAL + DEM_SS_RESIDUAL) / 25.0;
+    let f = (lab.slope - dem.slope).powi(2) / (s2 * (1.0 / lab.sxx + 1.0 / dem.sxx));
+    let t = ftest::parallel(&[lab, dem]).unwrap();
+    assert!((t.f - f).abs() < 1e-9, "{} vs {f}", t.f);
+    assert!(t.f < 0.1 && t.p > 0.8, "{t:?}");
+}
+
+/// Runs are grouped by plate stress (within 5%), each group's mean and t interval are its own
+/// runs', and a set at one stress only is refused.
+#[test]
+fn shear_runs_grouped_by_normal_stress() {
+    use shear_validation::*;
+    let run = |s: f64, tau: f64, share: Option<f64>| RunPeak {
+        name: format!("{s}-{tau}"),
+        sigma_plate: s,
+        sigma_total: s + 50.0,
+        tau,
+        peak_found: true,
+        uplift: 50.0,
+        share,
+    };
+    let runs = [
+        run(158.2, 150.0, Some(0.2)),
+        run(317.0, 300.0, None),
+        run(157.9, 170.0, Some(0.4)),
+        run(248.1, 240.0, None),
+        run(248.0, 260.0, None),
+    ];
+    let v = validate(&runs).unwrap();
+    assert_eq!(v.groups.len(), 3);
+    let g = &v.groups[0];
+    assert_eq!((g.n, g.tau_mean, g.share_max), (2, 160.0, Some(0.4)));
+    // t(0.975, 1) = 12.706: 12.706 × 14.142 / √2.
+    assert!((g.tau_half_width.unwrap() - 127.062).abs() < 0.01);
+    assert_eq!(v.groups[2].tau_half_width, None);
+    let (lo, hi) = v.plate.phi_interval_deg;
+    assert!(lo < v.plate.with_cohesion.phi_deg && v.plate.with_cohesion.phi_deg < hi);
+    assert!((g.ratio_total - (150.0 / 208.2 + 170.0 / 207.9) / 2.0).abs() < 1e-12);
+    assert!(validate(&runs[..1]).is_err());
+    assert!(validate(&[runs[0].clone(), runs[2].clone(), runs[0].clone()]).is_err());
+}

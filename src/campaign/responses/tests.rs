@@ -284,3 +284,30 @@ fn bad_specs_say_what_was_expected() {
         assert!(e.contains(want), "{spec}: {e}");
     }
 }
+
+/// This build's full shear.csv: the ring's uplift, the totals and the largest contact's share
+/// (docs/shearbox.md), with the peak at 2 mm followed by a 20% drop.
+const SHEAR_FULL: &str = "cycle,time_s,phase,shear_displacement_m,shear_stress_pa,normal_stress_pa,\
+ring_uplift_pa,normal_stress_total_pa,largest_contact_share,shear_stress_total_pa,vertical_displacement_m
+100,0.1,consolidating,0,900000,150000,0,150000,,900000,0
+200,0.2,shearing,0.001,100000,156000,20000,176000,0.5,100000,0.001
+300,0.3,shearing,0.002,250000,160000,40000,200000,0.25,250000,0.002
+400,0.3,shearing,0.004,200000,158000,30000,188000,,200000,0.003
+";
+
+/// Issue 15: what the campaign layer reads to tell the sample's strength from the apparatus's,
+/// at the peak row and over the shearing rows; a share the file does not give is an error, not
+/// a zero.
+#[test]
+fn ring_uplift_total_stress_and_largest_share_at_the_peak() {
+    let d = folder(&[("shear.csv", SHEAR_FULL)]);
+    assert_eq!(get("peak_shear_stress", d.path()), Ok(250000.0));
+    assert_eq!(get("ring_uplift_at_peak", d.path()), Ok(40000.0));
+    assert_eq!(get("largest_contact_share_at_peak", d.path()), Ok(0.25));
+    assert_eq!(get("normal_stress_total_mean", d.path()), Ok(188000.0));
+    let rising = folder(&[("shear.csv", SHEAR_RISING)]);
+    let m = get("largest_contact_share_at_peak", rising.path())
+        .unwrap_err()
+        .0;
+    assert!(m.contains("shear.csv") && m.contains("no value"), "{m}");
+}
