@@ -320,7 +320,6 @@ fn draw(chart: &Chart, path: &Path) -> anyhow::Result<()> {
 /// (σ, τ) in kPa of each run folder: the mean normal stress while shearing and the peak shear
 /// stress (the maximum, with a note on stderr, when the curve has no peak).
 fn envelope_points(runs: &[PathBuf], total: bool) -> anyhow::Result<(Vec<f64>, Vec<f64>)> {
-    use crate::io::shear::{Phase, peak, read_shear_csv};
     let (mut x, mut y) = (Vec::new(), Vec::new());
     for run in runs {
         if !run.is_dir() {
@@ -329,45 +328,26 @@ fn envelope_points(runs: &[PathBuf], total: bool) -> anyhow::Result<(Vec<f64>, V
                 run.display()
             );
         }
-        let path = run.join("shear.csv");
-        let rows = read_shear_csv(&path).map_err(anyhow::Error::msg)?;
-        let shearing: Vec<f64> = rows
-            .iter()
-            .filter(|r| r.phase == Phase::Shearing)
-            .map(|r| {
-                if total {
-                    r.normal_stress_total
-                } else {
-                    r.normal_stress
-                }
-            })
-            .collect();
-        let Some(p) = peak(&rows) else {
-            bail!(
-                "{}: no row while shearing (phase `shearing`): not a direct shear run?",
-                path.display()
-            );
-        };
-        let sigma = shearing.iter().sum::<f64>() / shearing.len() as f64 / 1e3;
-        let (d, tau) = p.point();
-        let tau = tau / 1e3;
-        let what = if p.is_peak() {
+        let p = run_peak(run)?;
+        let sigma = if total { p.sigma_total } else { p.sigma_plate };
+        let what = if p.peak_found {
             "peak"
         } else {
             eprintln!(
                 "note: {}: no peak within the travel of {:.2} mm; its largest shear stress is used",
-                path.display(),
-                rows.last().map_or(0.0, |r| r.displacement) * 1e3
+                run.join("shear.csv").display(),
+                p.travel_mm
             );
             "max"
         };
         println!(
-            "run: {} sigma_kpa {sigma:.3} tau_kpa {tau:.3} ({what} at {:.2} mm)",
+            "run: {} sigma_kpa {sigma:.3} tau_kpa {:.3} ({what} at {:.2} mm)",
             run.display(),
-            d * 1e3
+            p.tau,
+            p.at_mm
         );
         x.push(sigma);
-        y.push(tau);
+        y.push(p.tau);
     }
     Ok((x, y))
 }
@@ -485,6 +465,8 @@ fn run_peak(run: &Path) -> anyhow::Result<shear_validation::RunPeak> {
         sigma_plate: mean(|r| r.normal_stress),
         sigma_total: mean(|r| r.normal_stress_total),
         tau: p.point().1 / 1e3,
+        at_mm: p.point().0 * 1e3,
+        travel_mm: rows.last().map_or(0.0, |r| r.displacement) * 1e3,
         peak_found: p.is_peak(),
         uplift: at.ring_uplift / 1e3,
         share: at.largest_contact_share,

@@ -77,6 +77,10 @@ pub struct RunPeak {
     pub sigma_total: f64,
     /// Peak shear stress (the maximum when there is no peak).
     pub tau: f64,
+    /// Shear displacement at the peak (or maximum), mm.
+    pub at_mm: f64,
+    /// The shear travel (the last row's displacement), mm.
+    pub travel_mm: f64,
     /// Whether the maximum is followed by a drop.
     pub peak_found: bool,
     /// Ring uplift at the peak.

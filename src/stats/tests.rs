@@ -366,6 +366,8 @@ fn shear_runs_grouped_by_normal_stress() {
         sigma_plate: s,
         sigma_total: s + 50.0,
         tau,
+        at_mm: 3.0,
+        travel_mm: 25.0,
         peak_found: true,
         uplift: 50.0,
         share,
