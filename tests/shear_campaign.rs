@@ -2,8 +2,8 @@
 //! deck at the thesis's 158, 248 and 317 kPa, three replicates each) runs through the campaign
 //! layer, and `bloks3d stats shear` prints its τ/σ at each stress, its Mohr–Coulomb envelopes
 //! and the F-test of its friction angle beside the laboratory's 44° and the thesis DEM's
-//! (§3.2.1, §3.2.3, Table 3.6). About 8 minutes on 2 cores (release build, nine runs of about
-//! 1.5 minutes two at a time).
+//! (§3.2.1, §3.2.3, Table 3.6). About 3 minutes on 2 cores (release build, nine runs of about
+//! 40 s, two at a time).
 //!
 //! What is asserted is what must hold of any shear campaign: every member done, three runs at
 //! each stress, the summary's numbers equal to an envelope fitted here from the campaign's own
