@@ -321,6 +321,8 @@ fn stats_shear_summarises_a_folder_of_runs() {
     {
         shear_folder(&camp, &format!("s{k}"), *s, tau(*s), k != 2, false);
     }
+    // A member that failed before shearing has no shear.csv: left out, with a note.
+    std::fs::create_dir_all(camp.join("s6")).unwrap();
     let csv = dir.path().join("runs.csv");
     let out = Command::new(env!("CARGO_BIN_EXE_bloks3d"))
         .args(["stats", "shear", camp.to_str().unwrap(), "--csv"])
@@ -334,6 +336,11 @@ fn stats_shear_summarises_a_folder_of_runs() {
         String::from_utf8_lossy(&out.stderr)
     );
     assert!(text.contains("runs: 6"), "{text}");
+    let note = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        note.contains("1 of its 7 subfolders hold no shear.csv"),
+        "{note}"
+    );
     let env = text
         .lines()
         .find(|l| l.starts_with("envelope_plate:"))

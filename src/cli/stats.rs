@@ -428,10 +428,24 @@ fn shear_runs(paths: &[PathBuf]) -> anyhow::Result<Vec<PathBuf>> {
                 p.display()
             )
         })?;
-        let mut sub: Vec<PathBuf> = entries
+        let dirs: Vec<PathBuf> = entries
             .filter_map(|e| e.ok().map(|e| e.path()))
-            .filter(|d| d.join("shear.csv").is_file())
+            .filter(|d| d.is_dir())
             .collect();
+        let mut sub: Vec<PathBuf> = dirs
+            .iter()
+            .filter(|d| d.join("shear.csv").is_file())
+            .cloned()
+            .collect();
+        if sub.len() < dirs.len() {
+            // A campaign member that failed or is still running has no shear.csv yet.
+            eprintln!(
+                "note: {}: {} of its {} subfolders hold no shear.csv (failed or unfinished runs) and are left out",
+                p.display(),
+                dirs.len() - sub.len(),
+                dirs.len()
+            );
+        }
         if sub.is_empty() {
             bail!(
                 "{}: expected a run folder (holding shear.csv) or a folder of them, found neither",
