@@ -323,6 +323,8 @@ fn stats_shear_summarises_a_folder_of_runs() {
     }
     // A member that failed before shearing has no shear.csv: left out, with a note.
     std::fs::create_dir_all(camp.join("s6")).unwrap();
+    std::fs::write(camp.join("s6/run.log"), "REST: not at rest\n").unwrap();
+    std::fs::create_dir_all(camp.join("plots")).unwrap();
     let csv = dir.path().join("runs.csv");
     let out = Command::new(env!("CARGO_BIN_EXE_bloks3d"))
         .args(["stats", "shear", camp.to_str().unwrap(), "--csv"])
@@ -338,7 +340,7 @@ fn stats_shear_summarises_a_folder_of_runs() {
     assert!(text.contains("runs: 6"), "{text}");
     let note = String::from_utf8_lossy(&out.stderr);
     assert!(
-        note.contains("1 of its 7 subfolders hold no shear.csv"),
+        note.contains("1 of its 7 run folders hold no shear.csv"),
         "{note}"
     );
     let env = text

@@ -430,7 +430,9 @@ fn shear_runs(paths: &[PathBuf]) -> anyhow::Result<Vec<PathBuf>> {
         })?;
         let dirs: Vec<PathBuf> = entries
             .filter_map(|e| e.ok().map(|e| e.path()))
-            .filter(|d| d.is_dir())
+            .filter(|d| {
+                d.is_dir() && (d.join("run.log").is_file() || d.join("shear.csv").is_file())
+            })
             .collect();
         let mut sub: Vec<PathBuf> = dirs
             .iter()
@@ -438,9 +440,10 @@ fn shear_runs(paths: &[PathBuf]) -> anyhow::Result<Vec<PathBuf>> {
             .cloned()
             .collect();
         if sub.len() < dirs.len() {
-            // A campaign member that failed or is still running has no shear.csv yet.
+            // A run folder (one with run.log) that failed or is still running has no
+            // shear.csv yet; other folders (plots/) are not runs.
             eprintln!(
-                "note: {}: {} of its {} subfolders hold no shear.csv (failed or unfinished runs) and are left out",
+                "note: {}: {} of its {} run folders hold no shear.csv (failed or unfinished runs) and are left out",
                 p.display(),
                 dirs.len() - sub.len(),
                 dirs.len()
