@@ -56,8 +56,8 @@ pub struct EnvelopeArgs {
     /// Shear stress column (name or 1-based index).
     #[arg(long, default_value = "2")]
     pub shear: String,
-    /// With run folders: the normal stress of the plate (`plate`) or plate plus ring uplift
-    /// (`total`, docs/shearbox.md).
+    /// With run folders: the normal stress of the plate (`plate`, its mean while shearing) or
+    /// plate plus ring uplift at the peak (`total`, docs/shearbox.md).
     #[arg(long, default_value = "plate", value_parser = ["plate", "total"])]
     pub sigma: String,
     /// Plot (PNG, or SVG by extension).
@@ -461,8 +461,9 @@ fn shear_runs(paths: &[PathBuf]) -> anyhow::Result<Vec<PathBuf>> {
     Ok(runs)
 }
 
-/// One run at its peak, in kPa (docs/shearbox.md): the mean plate and total normal stress while
-/// shearing, the peak (or maximum), the ring uplift and the largest contact's share there.
+/// One run at its peak, in kPa (docs/shearbox.md): the mean plate stress while shearing, the
+/// peak (or maximum), and there the total normal stress, the ring uplift and the largest
+/// contact's share.
 fn run_peak(run: &Path) -> anyhow::Result<shear_validation::RunPeak> {
     use crate::io::shear::{Phase, peak_row, read_shear_csv};
     let path = run.join("shear.csv");
@@ -480,7 +481,9 @@ fn run_peak(run: &Path) -> anyhow::Result<shear_validation::RunPeak> {
     Ok(shear_validation::RunPeak {
         name: run.display().to_string(),
         sigma_plate: mean(|r| r.normal_stress),
-        sigma_total: mean(|r| r.normal_stress_total),
+        // The normal stress at failure: the plate's is held (its mean), the ring's uplift is
+        // read where the shear stress peaks.
+        sigma_total: at.normal_stress_total / 1e3,
         tau: p.point().1 / 1e3,
         at_mm: p.point().0 * 1e3,
         travel_mm: rows.last().map_or(0.0, |r| r.displacement) * 1e3,

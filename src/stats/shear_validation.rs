@@ -73,7 +73,7 @@ pub struct RunPeak {
     pub name: String,
     /// Mean plate normal stress while shearing.
     pub sigma_plate: f64,
-    /// Mean total normal stress (plate plus ring uplift) while shearing.
+    /// Total normal stress (plate plus ring uplift) at the peak.
     pub sigma_total: f64,
     /// Peak shear stress (the maximum when there is no peak).
     pub tau: f64,
