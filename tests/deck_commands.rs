@@ -1353,3 +1353,32 @@ fn cptd_valid_and_malformed() {
     let h = err_at("1\nCPTD\n1\n", Dialect::Auto, 2, 1, "CPTD", "order");
     assert!(h.contains("before INIT"), "{h}");
 }
+
+/// VOLC: `MODE` (deck-format.md VOLC), 0 or 1, after INIT; a bad or missing MODE is an error at
+/// the field's line and column.
+#[test]
+fn volc_valid_and_malformed() {
+    for m in [0, 1] {
+        let c = ok(&format!("2\n{INIT2}VOLC\n{m}\n"));
+        let p: &bloks3d::commands::volc::Volc = first(&c);
+        assert_eq!(p.mode.value, m);
+    }
+    err_at(
+        &format!("2\n{INIT2}VOLC\n2\n"),
+        Dialect::Auto,
+        17,
+        1,
+        "VOLC",
+        "MODE",
+    );
+    err_at(
+        &format!("2\n{INIT2}VOLC\non\n"),
+        Dialect::Auto,
+        17,
+        1,
+        "VOLC",
+        "MODE",
+    );
+    let h = err_at("1\nVOLC\n1\n", Dialect::Auto, 2, 1, "VOLC", "order");
+    assert!(h.contains("before INIT"), "{h}");
+}

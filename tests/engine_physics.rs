@@ -1,7 +1,9 @@
 //! Analytical verification of the engine (issue 3 point 8). Each test names its source.
 //! Long variants are `#[ignore]`d: run them with `cargo test --test engine_physics -- --ignored`.
 
-use bloks3d::engine::{BlockSpec, ContactSpec, InitParams, LawKind, MaterialSpec, World};
+use bloks3d::engine::{
+    BlockSpec, ContactSpec, InitParams, LawKind, MaterialSpec, PointDepth, World,
+};
 use bloks3d::geom::{Polyhedron, Vec3};
 use nalgebra::UnitQuaternion;
 
@@ -571,4 +573,74 @@ fn pair_dashpots_give_the_linear_spring_dashpot_restitution_of_their_ratio() {
     w.set_pair_dashpots(0.0).expect("cdmp off");
     let (e, _) = bounce(&mut w, i);
     assert!((e - 1.0).abs() < 0.01, "restitution {e}");
+}
+
+/// VOLC (engine.md §4.6): a cube resting flat on a plane, and on a fixed slab block, has one
+/// contact point at the overlap's centroid with depth d = 3V/|S| = 3h (a flat overlap of
+/// depth h), so it rests where (kn + K1)·3h = m·g (POWER2 1): h = m·g / (3·(kn + K1)), under
+/// its centre.
+#[test]
+fn volume_contact_cube_rests_at_a_third_of_mg_over_kn() {
+    for on_block in [false, true] {
+        let s = Setup {
+            ctdgrt: 0.2,
+            ..Setup::default()
+        };
+        let mut w = world(&s);
+        w.set_point_depth(PointDepth::Volume);
+        let c = centre(&s);
+        if on_block {
+            let slab = w
+                .add_block(BlockSpec {
+                    shape: cuboid(4.0, 4.0, 1.0),
+                    position: Vec3::new(c, c, c - 0.5),
+                    rotation: UnitQuaternion::identity(),
+                    material: 0,
+                    fixed: true,
+                    prototype: None,
+                })
+                .expect("slab");
+            assert_eq!(slab, 0);
+        } else {
+            w.add_plane(0, Vec3::new(c, c, c), Vec3::z(), vec![])
+                .expect("plane");
+        }
+        let m = s.rho;
+        let p = w.pairs().props[0];
+        let h = m * 9.81 / (3.0 * (p.kn + p.k1));
+        let i = add(
+            &mut w,
+            cuboid(1.0, 1.0, 1.0),
+            Vec3::new(c, c, c + 0.5 - 0.5 * h),
+        );
+        w.begin_run();
+        w.run(6000, |_| true).expect("run");
+        let b = &w.blocks()[i];
+        assert!(b.velocity.norm() < 1e-6, "{:?}", b.velocity);
+        assert!(b.angular_velocity.norm() < 1e-9, "{:?}", b.angular_velocity);
+        assert!((b.position.x - c).abs() < 1e-9 && (b.position.y - c).abs() < 1e-9);
+        let pen = c + 0.5 - b.position.z;
+        assert!(
+            ((pen - h) / h).abs() < 0.01,
+            "on a block {on_block}: penetration {pen}, static {h}"
+        );
+        assert_eq!(w.contact_count(), 1);
+    }
+}
+
+/// VOLC, undamped normal impact of a cube flat on a plane with the linear law: the force
+/// kn·3h is a linear spring of stiffness 3·kn, so the cube rebounds at its impact speed
+/// (restitution 1 ± 0.01) after π·√(m / 3kn) (the harmonic half-period, within 2%).
+#[test]
+fn volume_contact_impact_is_a_linear_spring_of_three_kn() {
+    let (mut w, i, m) = impact(0.0);
+    w.set_point_depth(PointDepth::Volume);
+    let kn = w.pairs().props[0].kn;
+    let (e, tc) = bounce(&mut w, i);
+    let want = std::f64::consts::PI * (m / (3.0 * kn)).sqrt();
+    assert!((e - 1.0).abs() < 0.01, "restitution {e}");
+    assert!(
+        ((tc - want) / want).abs() < 0.02,
+        "contact time {tc}, want {want}"
+    );
 }

@@ -148,8 +148,8 @@ fn format_version_1_restart_loads() {
     let p = root().join("tests/data/restart-v1/dropq_0");
     let (h, payload): (_, bloks3d::commands::session::RestartPayload) =
         restart::read(&p).expect("version-1 restart loads");
-    // This build writes version 8 and still reads version 1.
-    assert_eq!(restart::FORMAT_VERSION, 8);
+    // This build writes version 9 and still reads version 1.
+    assert_eq!(restart::FORMAT_VERSION, 9);
     assert!(restart::READS_VERSIONS.contains(&1));
     let w = payload.world.expect("a world");
     assert_eq!(h.blocks, w.block_count());
@@ -414,8 +414,8 @@ fn resume_inside_a_print_interval_writes_the_same_force_means() {
     );
 }
 
-/// The frozen restart of this format version (`tests/data/restart-v8/frozen_40`: two cubes on a
-/// floor inside a RUNN, with the contact points at their true depth (CPTD), a periodic axis
+/// The frozen restart of this format version (`tests/data/restart-v9/frozen_40`: two cubes on a
+/// floor inside a RUNN, with each contact's depth from the overlap volume (VOLC), a periodic axis
 /// (PBND), the blocks' local damping (LDMP) and
 /// dashpots per pair (CDMP) on, with pending AFDM and AHFDM requests, live contacts, the model
 /// extensions on (PLST and WEAR state on the cube–floor contacts) and breakable stones (BRKG;
@@ -427,7 +427,7 @@ fn resume_inside_a_print_interval_writes_the_same_force_means() {
 #[test]
 fn frozen_restart_encodes_back_byte_for_byte() {
     use bloks3d::commands::session::RestartPayload;
-    let p = root().join("tests/data/restart-v8/frozen_40");
+    let p = root().join("tests/data/restart-v9/frozen_40");
     let bytes = std::fs::read(&p).expect("fixture");
     assert_eq!(
         restart::file_version(&p).expect("version"),
@@ -462,8 +462,8 @@ fn frozen_restart_encodes_back_byte_for_byte() {
     );
     assert_eq!(
         w.point_depth(),
-        bloks3d::engine::PointDepth::True,
-        "the fixture has its contact points at their true depth (CPTD)"
+        bloks3d::engine::PointDepth::Volume,
+        "the fixture has its contacts' depth from the overlap volume (VOLC)"
     );
     assert_eq!(h.state_hash, w.state_hash_hex());
     assert!(h.deck_abs_path.ends_with("frozen.deck") && !h.run_dir.is_empty());
@@ -473,6 +473,22 @@ fn frozen_restart_encodes_back_byte_for_byte() {
         "the restart payload encoding changed: raise restart::FORMAT_VERSION, keep reading the \
          old version, and freeze a new fixture"
     );
+}
+
+/// The frozen restart of format version 8 (before VOLC) still reads, with its contact points at
+/// their true depth (CPTD), its contacts, and the state hash it was written with.
+#[test]
+fn format_version_8_restart_reads_with_its_true_depth_points() {
+    use bloks3d::commands::session::RestartPayload;
+    let p = root().join("tests/data/restart-v8/frozen_40");
+    assert_eq!(restart::file_version(&p).expect("version"), 8);
+    assert!(restart::READS_VERSIONS.contains(&8));
+    let (h, payload): (_, RestartPayload) = restart::read(&p).expect("version 8 reads");
+    assert!(h.contacts > 0);
+    let w = payload.world.as_ref().expect("a world");
+    assert_eq!(w.point_depth(), bloks3d::engine::PointDepth::True);
+    assert_eq!(w.periodic().axes, [None, Some((0.3, 0.7)), None]);
+    assert_eq!(h.state_hash, w.state_hash_hex());
 }
 
 /// The frozen restart of format version 7 (before CPTD) still reads, with the original's contact

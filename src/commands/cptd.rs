@@ -39,16 +39,12 @@ impl Command for Cptd {
             PointDepth::Original
         };
         w.set_point_depth(rule);
-        let name = |r: PointDepth| match r {
-            PointDepth::True => "the true penetration (shear shared by depth)",
-            PointDepth::Original => "the original's mean depth plus gap/2",
-        };
         s.log(
             "CPTD",
             &format!(
-                "contact points at {} (was: {})",
-                name(rule),
-                name(before)
+                "{} (was: {})",
+                super::volc::rule_name(rule),
+                super::volc::rule_name(before)
             ),
         )
     }

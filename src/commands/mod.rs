@@ -40,7 +40,7 @@ macro_rules! commands {
 commands!(
     cnfg, init, rrst, wrst, genb, genm, chng, zvel, runn, abnd, ebnd, mbnd, mblk, cblk, amat, afrc,
     ehbk, skct, ebkr, cmbc, otpc, otsc, afdm, ahfdm, hrtz, wear, plst, brkg, rest, dtbk, ldmp, cdmp,
-    pbnd, cptd;
+    pbnd, cptd, volc;
     refused: WSNG, MBLKD, RUNSTATIC, RUNDYNAMIC, APIDCF, ACPM
 );
 

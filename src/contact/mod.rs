@@ -7,6 +7,7 @@
 
 pub mod fcp;
 mod gjk;
+pub mod overlap;
 pub mod pair;
 pub mod points;
 pub mod slm;

@@ -7,7 +7,7 @@ use super::support::PosedBlock;
 use super::types::{
     ContactState, DetectParams, FeatureKind, PairHistory, PairOutcome, PlaneResult,
 };
-use super::{CommonPlane, ContactGeometry, ContactPoints, CpMethod, fcp, points, slm};
+use super::{CommonPlane, ContactGeometry, ContactPoints, CpMethod, fcp, overlap, points, slm};
 
 /// Full check of the pair (A, B): the common plane by the chosen method (warm-started from
 /// `warm` when given), the contact state (gap < 0 real, gap < 3·TOLCTC potential, else none;
@@ -43,7 +43,7 @@ pub fn detect_pair_into(
     } else {
         ContactState::None
     };
-    finish(a, b, r, state, params.true_depth, points)
+    finish(a, b, r, state, params, points)
 }
 
 /// Rough update (engine.md §4.5): moves the plane using the stored nearest features, without a
@@ -87,7 +87,7 @@ pub fn rough_update_into(
     } else {
         ContactState::None
     };
-    Some(finish(a, b, r, state, params.true_depth, points))
+    Some(finish(a, b, r, state, params, points))
 }
 
 /// A pair's outcome without its contact points (written in place by the `_into` forms).
@@ -122,14 +122,33 @@ fn finish(
     b: &PosedBlock,
     r: PlaneResult,
     state: ContactState,
-    true_depth: bool,
+    params: &DetectParams,
     points: &mut ContactPoints,
 ) -> PlaneOutcome {
     let mut history = r.history;
+    if state == ContactState::Real && params.volume {
+        // VOLC (engine.md §4.6): one point at the overlap's centroid, the plane normal to S.
+        points.clear();
+        history.kind_a = FeatureKind::Unknown;
+        history.kind_b = FeatureKind::Unknown;
+        let mut plane = r.plane;
+        if let Some((p, pt)) =
+            overlap::block_overlap(a, b, r.plane.point).and_then(|o| overlap::volume_point(&o))
+        {
+            plane = p;
+            points.push(pt);
+        }
+        return PlaneOutcome {
+            state,
+            plane,
+            gap: r.gap,
+            history,
+        };
+    }
     if state == ContactState::Real {
         let (ha, hb) = history.hints();
         let (ka, kb) =
-            points::contact_points_into(a, b, &r.plane, r.gap, ha, hb, true_depth, points);
+            points::contact_points_into(a, b, &r.plane, r.gap, ha, hb, params.true_depth, points);
         history.kind_a = ka;
         history.kind_b = kb;
     } else {

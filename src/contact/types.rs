@@ -27,6 +27,9 @@ pub struct DetectParams {
     /// Contact points at their true penetration (CPTD, engine.md §4.6) instead of the
     /// original's mean of the two depths plus gap/2.
     pub true_depth: bool,
+    /// VOLC (engine.md §4.6): each real contact is one point at the centroid of the overlap
+    /// volume V, with depth 3V/|S|, instead of the common-plane points.
+    pub volume: bool,
 }
 
 impl DetectParams {
@@ -41,6 +44,7 @@ impl DetectParams {
             rough_dgap: 1e-4 * frac,
             rough_gap: -1.1e-4 * frac,
             true_depth: false,
+            volume: false,
         }
     }
 }

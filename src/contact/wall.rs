@@ -2,7 +2,8 @@
 //! wall itself, facing the block; the gap is the nearest corner's signed distance; there is one
 //! contact point per corner past the wall, with overlap = −depth.
 
-use super::{CommonPlane, ContactGeometry, ContactPoint};
+use super::support::PosedBlock;
+use super::{CommonPlane, ContactGeometry, ContactPoint, overlap};
 use crate::geom::Vec3;
 
 /// An infinite plane (ABND boundary): a point and a unit normal. Either side can make contact.
@@ -65,6 +66,23 @@ pub fn detect_wall(
         }
     }
     true
+}
+
+/// VOLC (engine.md §4.6) against a wall: after [`detect_wall`] has found the pair, its corner
+/// points are replaced by the one point of the block's overlap with the half-space behind the
+/// wall ([`super::overlap::volume_point`]).
+pub fn wall_volume_point(block: &PosedBlock, out: &mut ContactGeometry) {
+    out.points.clear();
+    if out.gap >= 0.0 {
+        return;
+    }
+    let facing = -out.plane.normal;
+    // The wall stays the contact's plane (S is exactly its normal times the cap's area).
+    if let Some((_, p)) = overlap::wall_overlap(block, out.plane.point, facing)
+        .and_then(|o| overlap::volume_point(&o))
+    {
+        out.points.push(p);
+    }
 }
 
 #[cfg(test)]

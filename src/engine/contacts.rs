@@ -17,7 +17,7 @@ use super::mech::{MechState, PairMech, SlotMech};
 use super::par::for_each_mut;
 use super::params::{InitParams, Model, PairProps, pair_dashpots};
 use crate::contact::grid::CellGrid;
-use crate::contact::wall::{WallPlane, centroid_distance, detect_wall};
+use crate::contact::wall::{WallPlane, centroid_distance, detect_wall, wall_volume_point};
 use crate::contact::{
     CommonPlane, ContactGeometry, ContactPoint, ContactPoints, DetectParams, PairHistory,
 };
@@ -596,6 +596,7 @@ impl Contacts {
         ctx.first_cycle = first_cycle;
         ctx.method = params.cp_method;
         ctx.true_depth = model.point_depth == super::params::PointDepth::True;
+        ctx.volume = model.point_depth == super::params::PointDepth::Volume;
         let rough = params.rough_update;
         let blocks = &bodies.blocks;
         let planes = &bodies.planes;
@@ -611,13 +612,24 @@ impl Contacts {
                     };
                     let near =
                         centroid_distance(&wall, &a.position).abs() <= a.radius + ctx.tolctc / 2.0;
-                    near && detect_wall(
-                        &a.world_corners,
-                        &a.position,
-                        &wall,
-                        ctx.tolctc,
-                        &mut s.geom,
-                    )
+                    let found = near
+                        && detect_wall(
+                            &a.world_corners,
+                            &a.position,
+                            &wall,
+                            ctx.tolctc,
+                            &mut s.geom,
+                        );
+                    if found && ctx.volume {
+                        let pa = crate::contact::PosedBlock::new(
+                            &a.shape,
+                            &a.world_corners,
+                            a.position,
+                            a.radius,
+                        );
+                        wall_volume_point(&pa, &mut s.geom);
+                    }
+                    found
                 }
                 Other::Block(j) => {
                     let b = &blocks[j as usize];

@@ -6,8 +6,9 @@ use super::bodies::Bodies;
 use super::body::Other;
 use super::contacts::{Contacts, law_constants, mech_input};
 pub use super::error::EngineError;
-use super::law::mech_stored_energy;
+use super::law::{mech_stored_energy, volume_energy_factor};
 pub use super::params::GuardParams;
+use super::params::PointDepth;
 use super::params::{LawKind, Model};
 use serde::{Deserialize, Serialize};
 
@@ -151,7 +152,8 @@ pub(super) fn total_energy(model: &Model, bodies: &Bodies, contacts: &Contacts) 
     e + elastic_energy(model, bodies, contacts)
 }
 
-/// Normal spring energy of the contacts: Σ ½kn·d² (+ K1·d^(p+1)/(p+1) for the original law).
+/// Normal spring energy of the contacts: Σ ½kn·d² (+ K1·d^(p+1)/(p+1) for the original law),
+/// times [`volume_energy_factor`] under VOLC.
 pub(super) fn elastic_energy(model: &Model, bodies: &Bodies, contacts: &Contacts) -> f64 {
     let p = model.params.init.power2;
     let mut e = 0.0;
@@ -160,9 +162,14 @@ pub(super) fn elastic_energy(model: &Model, bodies: &Bodies, contacts: &Contacts
             continue;
         }
         let pp = Contacts::props(model, bodies, s);
+        let f = if model.point_depth == PointDepth::Volume {
+            volume_energy_factor(&s.geom)
+        } else {
+            1.0
+        };
         if let Some(pm) = Contacts::mech_of(model, bodies, s) {
             let mi = mech_input(model, bodies, s, pm, None);
-            e += mech_stored_energy(
+            e += f * mech_stored_energy(
                 model.params.law,
                 &s.geom,
                 pp,
@@ -175,9 +182,9 @@ pub(super) fn elastic_energy(model: &Model, bodies: &Bodies, contacts: &Contacts
         for pt in &s.geom.points {
             let d = -pt.overlap;
             if d > 0.0 {
-                e += 0.5 * pp.kn * d * d;
+                e += f * 0.5 * pp.kn * d * d;
                 if model.params.law == LawKind::Bloks3d {
-                    e += pp.k1 * d.powf(p + 1.0) / (p + 1.0);
+                    e += f * pp.k1 * d.powf(p + 1.0) / (p + 1.0);
                 }
             }
         }

@@ -612,6 +612,18 @@ pub fn mech_point_forces(
     out
 }
 
+/// VOLC (engine.md §4.6): the spring energy of a pair's one point at depth d, U(d), times this
+/// factor h/d is the work its force has done, with h = −gap the penetration. While the overlap
+/// keeps its shape (a corner, an edge or a face going in), d = c·h with c fixed (1, 1.5, 3),
+/// so ∫ kn·c·h dh = ½·kn·d·h = U(d)·h/d, and likewise for the K1 term. 1 where d or h is 0.
+pub fn volume_energy_factor(geom: &ContactGeometry) -> f64 {
+    let h = -geom.gap;
+    match geom.points.first() {
+        Some(p) if p.overlap < 0.0 && h > 0.0 => h / -p.overlap,
+        _ => 1.0,
+    }
+}
+
 /// Elastic energy stored in a pair with model extensions: HRTZ (8/15)·E*·√R*·d^(5/2) =
 /// (2/5)·Fn·d_max; PLST the recoverable Σ F_i²/(2·k_u) of each point; otherwise the table
 /// spring's ½kn·d² (+ K1·d^(p+1)/(p+1) for the original law).

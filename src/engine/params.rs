@@ -84,7 +84,8 @@ pub struct Model {
     pub point_depth: PointDepth,
 }
 
-/// How the overlap of a contact point is measured (CPTD, engine.md §4.6; format version 8).
+/// How the overlap of a contact is measured (CPTD, VOLC; engine.md §4.6; format version 8,
+/// `Volume` version 9).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub enum PointDepth {
     /// The original's: the mean of the two bodies' depths at the point plus gap/2. A corner
@@ -96,6 +97,11 @@ pub enum PointDepth {
     /// plane (their surfaces' separation along the normal there). A corner entering the band
     /// brings no force, so the contact force is continuous.
     True,
+    /// VOLC: one point per contact at the centroid of the two bodies' overlap, with depth
+    /// 3V/|S| (V the overlap volume, S the vector area of A's surface inside B), on the plane
+    /// normal to S. Depth, direction and point are continuous in the poses whichever features
+    /// meet.
+    Volume,
 }
 
 /// The damping options of bloks3d (format version 6), both off unless a deck switches them on.

@@ -332,8 +332,8 @@ impl World {
 impl Serialize for World {
     /// Format version 8: the version-2 fields, then the mechanisms (version 3), then breakage
     /// (version 4), then the damping options, LDMP and CDMP (version 6), then the periodic
-    /// axes, PBND (version 7), then the contact points' depth rule, CPTD (version 8; a tuple in
-    /// bincode is its parts one after the other).
+    /// axes, PBND (version 7), then the contact points' depth rule, CPTD (version 8; version 9
+    /// adds its VOLC form, same layout; a tuple in bincode is its parts one after the other).
     fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         (
             self.layout_base(),

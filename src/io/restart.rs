@@ -55,9 +55,12 @@ pub const MAGIC: &[u8; 8] = b"BLOKS3DR";
 ///
 /// Version 8 (issue 15, CPTD) appends to the world the contact points' depth rule
 /// (`engine::PointDepth`); an older payload reads with the original's.
-pub const FORMAT_VERSION: u32 = 8;
+///
+/// Version 9 (issue 15, VOLC) adds to that rule its third form, the overlap volume
+/// (`engine::PointDepth::Volume`); the layout is version 8's, which reads as before.
+pub const FORMAT_VERSION: u32 = 9;
 /// The restart format versions this build reads.
-pub const READS_VERSIONS: [u32; 8] = [1, 2, 3, 4, 5, 6, 7, 8];
+pub const READS_VERSIONS: [u32; 9] = [1, 2, 3, 4, 5, 6, 7, 8, 9];
 
 thread_local! {
     static DECODING: std::cell::Cell<u32> = const { std::cell::Cell::new(FORMAT_VERSION) };

@@ -1,0 +1,441 @@
+//! The overlap of two convex polyhedra, or of one and a wall's half-space (VOLC, engine.md §4.6
+//! "The overlap volume"): its volume V, its centroid, and the vector area S of A's surface
+//! inside B, S = ∫ n_A dA over ∂A ∩ B. S is the gradient of V with respect to a translation
+//! of A (moving A by dx moves that part of its surface out by n_A·dx), so it points from A into
+//! B and is the direction in which the overlap grows fastest; |S| is the overlap's projected
+//! area. All three are continuous functions of the two poses, however the features of the two
+//! bodies meet, which is what the common-plane points are not (engine.md §4.6).
+//!
+//! Method: the boundary of A ∩ B is A's faces clipped to B's half-spaces plus B's faces clipped
+//! to A's (Sutherland–Hodgman, one plane at a time); V and the centroid follow from the
+//! divergence theorem as the sum of the tetrahedra from a reference point to each boundary
+//! triangle. Against a wall the reference point is on the wall, so the cap on the wall adds
+//! nothing and only A's clipped faces are needed. Buffers are per thread: no allocation once
+//! warm.
+
+use super::support::PosedBlock;
+use super::{CommonPlane, ContactPoint};
+use crate::geom::Vec3;
+use std::cell::RefCell;
+
+/// What the overlap of A and B is.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Overlap {
+    /// Volume of A ∩ B (m³).
+    pub volume: f64,
+    /// Centroid of A ∩ B.
+    pub centroid: Vec3,
+    /// Vector area of ∂A inside B (m²), pointing from A into B: ∂V/∂x_A.
+    pub area: Vec3,
+}
+
+/// The running sums over boundary pieces, about the reference point `r`.
+struct Sums {
+    r: Vec3,
+    volume6: f64,
+    moment24: Vec3,
+    area2: Vec3,
+}
+
+impl Sums {
+    fn new(r: Vec3) -> Self {
+        Sums {
+            r,
+            volume6: 0.0,
+            moment24: Vec3::zeros(),
+            area2: Vec3::zeros(),
+        }
+    }
+
+    /// Adds a convex boundary polygon (outward of the overlap, counter-clockwise seen from
+    /// outside): its tetrahedra to `r` and, where `of_a`, its vector area.
+    fn add(&mut self, poly: &[Vec3], of_a: bool) {
+        if poly.len() < 3 {
+            return;
+        }
+        let p0 = poly[0] - self.r;
+        for k in 1..poly.len() - 1 {
+            let p1 = poly[k] - self.r;
+            let p2 = poly[k + 1] - self.r;
+            let c = p1.cross(&p2);
+            let v6 = p0.dot(&c);
+            self.volume6 += v6;
+            // Centroid of the tetrahedron (r, p0, p1, p2) relative to r is (p0 + p1 + p2)/4.
+            self.moment24 += (p0 + p1 + p2) * v6;
+            if of_a {
+                self.area2 += (p1 - p0).cross(&(p2 - p0));
+            }
+        }
+    }
+
+    fn finish(&self) -> Option<Overlap> {
+        let volume = self.volume6 / 6.0;
+        if volume.is_nan() || volume <= 0.0 {
+            return None;
+        }
+        Some(Overlap {
+            volume,
+            centroid: self.r + self.moment24 / (4.0 * self.volume6),
+            area: self.area2 * 0.5,
+        })
+    }
+}
+
+/// A plane n·x = h with unit outward normal n.
+type Plane = (Vec3, f64);
+
+/// Scratch of one thread: the planes of A and of B, a polygon and its clipping buffer.
+type Scratch = (Vec<Plane>, Vec<Plane>, Vec<Vec3>, Vec<Vec3>);
+
+thread_local! {
+    static BUF: RefCell<Scratch> =
+        const { RefCell::new((Vec::new(), Vec::new(), Vec::new(), Vec::new())) };
+}
+
+/// Clips the convex polygon in `poly` to n·x ≤ h for every plane, using `tmp` as scratch.
+/// Leaves the result in `poly` (empty when nothing is inside).
+fn clip(poly: &mut Vec<Vec3>, tmp: &mut Vec<Vec3>, planes: &[Plane]) {
+    for &(n, h) in planes {
+        if poly.is_empty() {
+            return;
+        }
+        let mut any_out = false;
+        let mut any_in = false;
+        for p in poly.iter() {
+            if n.dot(p) - h > 0.0 {
+                any_out = true;
+            } else {
+                any_in = true;
+            }
+        }
+        if !any_out {
+            continue;
+        }
+        if !any_in {
+            poly.clear();
+            return;
+        }
+        tmp.clear();
+        let m = poly.len();
+        for i in 0..m {
+            let p = poly[i];
+            let q = poly[(i + 1) % m];
+            let dp = n.dot(&p) - h;
+            let dq = n.dot(&q) - h;
+            if dp <= 0.0 {
+                tmp.push(p);
+            }
+            if (dp <= 0.0) != (dq <= 0.0) {
+                let t = dp / (dp - dq);
+                tmp.push(p + (q - p) * t);
+            }
+        }
+        std::mem::swap(poly, tmp);
+    }
+}
+
+fn planes_of(b: &PosedBlock, out: &mut Vec<Plane>) {
+    out.clear();
+    for f in 0..b.topology.faces.len() {
+        out.push(b.face_plane(f));
+    }
+}
+
+/// Clips every face of `a` to `planes` and adds the pieces to `sums`.
+fn add_faces(
+    a: &PosedBlock,
+    planes: &[Plane],
+    of_a: bool,
+    sums: &mut Sums,
+    poly: &mut Vec<Vec3>,
+    tmp: &mut Vec<Vec3>,
+) {
+    for face in &a.topology.faces {
+        poly.clear();
+        poly.extend(face.iter().map(|&i| a.corners[i]));
+        clip(poly, tmp, planes);
+        sums.add(poly, of_a);
+    }
+}
+
+/// The overlap of two convex blocks, with `reference` a point near it (the common plane's
+/// point, for round-off); `None` when they do not overlap.
+pub fn block_overlap(a: &PosedBlock, b: &PosedBlock, reference: Vec3) -> Option<Overlap> {
+    BUF.with_borrow_mut(|(pa, pb, poly, tmp)| {
+        planes_of(a, pa);
+        planes_of(b, pb);
+        let mut sums = Sums::new(reference);
+        add_faces(a, pb, true, &mut sums, poly, tmp);
+        add_faces(b, pa, false, &mut sums, poly, tmp);
+        sums.finish()
+    })
+}
+
+/// The overlap of a convex block with the half-space behind a wall: the points x with
+/// `facing`·(x − `point`) < 0, `facing` the wall's unit normal on the block's side. `None` when
+/// the block does not reach past the wall.
+pub fn wall_overlap(a: &PosedBlock, point: Vec3, facing: Vec3) -> Option<Overlap> {
+    BUF.with_borrow_mut(|(pa, _, poly, tmp)| {
+        pa.clear();
+        pa.push((facing, facing.dot(&point)));
+        let mut sums = Sums::new(point);
+        add_faces(a, pa, true, &mut sums, poly, tmp);
+        sums.finish()
+    })
+}
+
+/// The one contact point of a VOLC contact (engine.md §4.6): at the overlap's centroid, with
+/// the depth d = 3V/|S|, on the contact plane through it normal to S, from A towards B.
+/// d is a corner's true penetration (the overlap of a corner is a pyramid of height d on the
+/// base |S|), half again an edge's (a wedge: V = |S|·h/2) and three times a flat contact's
+/// (V = |S|·h), so kn·d keeps the pair's kn for a corner, as the original's points do, and
+/// stiffens an edge and a face less than its two and four points. `None` where S vanishes.
+pub fn volume_point(o: &Overlap) -> Option<(CommonPlane, ContactPoint)> {
+    let s = o.area.norm();
+    if s.is_nan() || s <= 0.0 {
+        return None;
+    }
+    Some((
+        CommonPlane {
+            normal: o.area / s,
+            point: o.centroid,
+        },
+        ContactPoint {
+            position: o.centroid,
+            overlap: -3.0 * o.volume / s,
+        },
+    ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geom::Polyhedron;
+
+    /// An axis-aligned box [lo, hi] as a polyhedron with outward counter-clockwise faces.
+    fn cuboid(lo: Vec3, hi: Vec3) -> (Polyhedron, Vec<Vec3>) {
+        let c: Vec<Vec3> = (0..8)
+            .map(|i| {
+                Vec3::new(
+                    if i & 1 == 0 { lo.x } else { hi.x },
+                    if i & 2 == 0 { lo.y } else { hi.y },
+                    if i & 4 == 0 { lo.z } else { hi.z },
+                )
+            })
+            .collect();
+        let faces = vec![
+            vec![0, 2, 3, 1], // z = lo
+            vec![4, 5, 7, 6], // z = hi
+            vec![0, 1, 5, 4], // y = lo
+            vec![2, 6, 7, 3], // y = hi
+            vec![0, 4, 6, 2], // x = lo
+            vec![1, 3, 7, 5], // x = hi
+        ];
+        let p = Polyhedron::from_faces(c.clone(), faces);
+        (p, c)
+    }
+
+    fn posed<'a>(p: &'a Polyhedron, c: &'a [Vec3]) -> PosedBlock<'a> {
+        let centroid = c.iter().sum::<Vec3>() / c.len() as f64;
+        let radius = c.iter().map(|x| (x - centroid).norm()).fold(0.0, f64::max);
+        PosedBlock::new(p, c, centroid, radius)
+    }
+
+    /// A 0.1 m cube pressed δ into a wide slab: V = A·δ with A = 0.01 m², the centroid δ/2
+    /// into the slab under the cube's centre, and S = A pointing from the cube into the slab.
+    #[test]
+    fn a_cube_pressed_into_a_slab_overlaps_by_its_face_area_times_depth() {
+        let delta = 1.3e-4;
+        let (pc, cc) = cuboid(
+            Vec3::new(0.0, 0.0, -delta),
+            Vec3::new(0.1, 0.1, 0.1 - delta),
+        );
+        let (ps, cs) = cuboid(Vec3::new(-1.0, -1.0, -0.5), Vec3::new(1.0, 1.0, 0.0));
+        let cube = posed(&pc, &cc);
+        let slab = posed(&ps, &cs);
+        let o = block_overlap(&cube, &slab, Vec3::new(0.05, 0.05, 0.0)).expect("overlap");
+        assert!((o.volume / (0.01 * delta) - 1.0).abs() < 1e-9);
+        assert!((o.centroid - Vec3::new(0.05, 0.05, -delta / 2.0)).norm() < 1e-12);
+        // The cube (A) moving down grows the overlap: S points from A into B, −z.
+        assert!((o.area - Vec3::new(0.0, 0.0, -0.01)).norm() < 1e-12);
+        // Swapped roles: S is the slab's surface inside the cube, +z.
+        let o2 = block_overlap(&slab, &cube, Vec3::new(0.05, 0.05, 0.0)).expect("overlap");
+        assert!((o2.volume / o.volume - 1.0).abs() < 1e-9);
+        assert!((o2.area - Vec3::new(0.0, 0.0, 0.01)).norm() < 1e-12);
+        // The same against a wall z = 0 facing the cube (+z).
+        let w = wall_overlap(&cube, Vec3::zeros(), Vec3::z()).expect("overlap");
+        assert!((w.volume / (0.01 * delta) - 1.0).abs() < 1e-9);
+        assert!((w.centroid - Vec3::new(0.05, 0.05, -delta / 2.0)).norm() < 1e-12);
+        assert!((w.area - Vec3::new(0.0, 0.0, -0.01)).norm() < 1e-12);
+        // Apart: none.
+        let (pf, cf) = cuboid(Vec3::new(0.0, 0.0, 1e-4), Vec3::new(0.1, 0.1, 0.2));
+        assert!(block_overlap(&posed(&pf, &cf), &slab, Vec3::zeros()).is_none());
+        assert!(wall_overlap(&posed(&pf, &cf), Vec3::zeros(), Vec3::z()).is_none());
+    }
+
+    /// Two boxes overlapping in a known box: V, centroid and S (the faces of A inside B that
+    /// face B: two faces of A, an x face and a y face) against the closed forms.
+    #[test]
+    fn two_offset_boxes_overlap_in_the_box_they_share() {
+        let (pa, ca) = cuboid(Vec3::zeros(), Vec3::new(0.2, 0.1, 0.1));
+        let (pb, cb) = cuboid(Vec3::new(0.15, 0.07, -0.1), Vec3::new(0.5, 0.5, 0.5));
+        let o = block_overlap(
+            &posed(&pa, &ca),
+            &posed(&pb, &cb),
+            Vec3::new(0.17, 0.08, 0.05),
+        )
+        .expect("overlap");
+        // The shared box is [0.15, 0.2] × [0.07, 0.1] × [0, 0.1].
+        let v = 0.05 * 0.03 * 0.1;
+        assert!((o.volume / v - 1.0).abs() < 1e-9);
+        assert!((o.centroid - Vec3::new(0.175, 0.085, 0.05)).norm() < 1e-12);
+        // A's faces inside B: x = 0.2 (area 0.03·0.1, +x) and y = 0.1 (0.05·0.1, +y); its
+        // z faces inside B cancel (+z and −z, 0.05·0.03 each).
+        assert!((o.area - Vec3::new(0.003, 0.005, 0.0)).norm() < 1e-12);
+    }
+
+    /// S is ∂V/∂x_A: a central difference of V under small moves of A agrees with it, here for
+    /// a rotated cube's corner and edge in a slab (where the common-plane points would change
+    /// features as the cube slides).
+    #[test]
+    fn the_area_vector_is_the_gradient_of_the_volume() {
+        let (pc, c0) = cuboid(Vec3::new(-0.05, -0.05, -0.05), Vec3::new(0.05, 0.05, 0.05));
+        let rot = nalgebra::UnitQuaternion::from_euler_angles(0.3, 0.5, 0.2);
+        let base: Vec<Vec3> = c0.iter().map(|x| rot * x).collect();
+        let lowest = base.iter().map(|x| x.z).fold(f64::INFINITY, f64::min);
+        let (ps, cs) = cuboid(Vec3::new(-1.0, -1.0, -0.5), Vec3::new(1.0, 1.0, 0.0));
+        let slab = posed(&ps, &cs);
+        let at = |shift: Vec3| {
+            let c: Vec<Vec3> = base
+                .iter()
+                .map(|x| x + Vec3::new(0.0, 0.0, -lowest - 2e-3) + shift)
+                .collect();
+            block_overlap(&posed(&pc, &c), &slab, Vec3::zeros()).expect("overlap")
+        };
+        let o = at(Vec3::zeros());
+        let h = 1e-7;
+        for (k, e) in [Vec3::x(), Vec3::y(), Vec3::z()].iter().enumerate() {
+            let dv = (at(e * h).volume - at(-e * h).volume) / (2.0 * h);
+            assert!(
+                (dv - o.area[k]).abs() < 1e-6 * o.area.norm(),
+                "dV/dx_{k} = {dv}, S = {}",
+                o.area[k]
+            );
+        }
+    }
+
+    /// Continuity (the point of VOLC): a cube sliding along a slab's top face across the
+    /// slab's edge, so that the features in contact change from face–face to face–edge; V
+    /// falls in proportion to the area still over the slab, with no jump at the edge.
+    #[test]
+    fn the_overlap_is_continuous_as_a_face_crosses_an_edge() {
+        let (ps, cs) = cuboid(Vec3::new(-1.0, -1.0, -0.5), Vec3::new(0.0, 1.0, 0.0));
+        let slab = posed(&ps, &cs);
+        let delta = 2e-4;
+        let mut last: Option<f64> = None;
+        for i in 0..=400 {
+            let x = -0.12 + 0.14 * i as f64 / 400.0;
+            let (pc, cc) = cuboid(Vec3::new(x, 0.0, -delta), Vec3::new(x + 0.1, 0.1, 0.1));
+            let v = block_overlap(&posed(&pc, &cc), &slab, Vec3::new(0.0, 0.05, 0.0))
+                .map_or(0.0, |o| o.volume);
+            let over = (0.0 - x).clamp(0.0, 0.1);
+            assert!((v - over * 0.1 * delta).abs() < 1e-12, "x {x}: V {v}");
+            if let Some(l) = last {
+                assert!((v - l).abs() <= 0.1 * delta * 0.14 / 400.0 * 1.000001);
+            }
+            last = Some(v);
+        }
+    }
+
+    /// The depth of the VOLC point (`volume_point`): a cube's corner pressed h into a wall
+    /// makes a tetrahedron, V = |S|·h/3, so d = 3V/|S| = h, its true penetration; an edge makes
+    /// a wedge, V = |S|·h/2, d = 1.5·h; a face a slab, V = |S|·h, d = 3·h. The point is the
+    /// overlap's centroid (for the corner, a tetrahedron's: h/4 below the wall), the normal the
+    /// wall's.
+    #[test]
+    fn the_volume_depth_is_a_corners_penetration() {
+        let (pc, c0) = cuboid(Vec3::new(-0.05, -0.05, -0.05), Vec3::new(0.05, 0.05, 0.05));
+        let h = 3e-4;
+        let cases = [
+            // corner down: the diagonal (−1, −1, −1) turned onto −z
+            (
+                nalgebra::UnitQuaternion::rotation_between(
+                    &Vec3::new(-1.0, -1.0, -1.0),
+                    &Vec3::new(0.0, 0.0, -1.0),
+                )
+                .expect("rotation"),
+                1.0,
+            ),
+            // edge down: 45° about x
+            (
+                nalgebra::UnitQuaternion::from_euler_angles(std::f64::consts::FRAC_PI_4, 0.0, 0.0),
+                1.5,
+            ),
+            // face down
+            (nalgebra::UnitQuaternion::identity(), 3.0),
+        ];
+        for (rot, factor) in cases {
+            let turned: Vec<Vec3> = c0.iter().map(|x| rot * x).collect();
+            let lowest = turned.iter().map(|x| x.z).fold(f64::INFINITY, f64::min);
+            let c: Vec<Vec3> = turned
+                .iter()
+                .map(|x| x - Vec3::new(0.0, 0.0, lowest + h))
+                .collect();
+            let o = wall_overlap(&posed(&pc, &c), Vec3::zeros(), Vec3::z()).expect("overlap");
+            let (plane, p) = volume_point(&o).expect("point");
+            let d = -p.overlap;
+            assert!(
+                (d / (factor * h) - 1.0).abs() < 1e-6,
+                "factor {factor}: d {d}"
+            );
+            assert!((plane.normal - Vec3::new(0.0, 0.0, -1.0)).norm() < 1e-9);
+            if factor == 1.0 {
+                // A tetrahedron's centroid is a quarter of the way from its base to its apex.
+                assert!((p.position.z + 0.25 * h).abs() < 1e-9 * h / 1e-4);
+            }
+        }
+    }
+
+    /// The overlap does not depend on which body is A: the same V and centroid, and S of B
+    /// inside A equal and opposite (the overlap's surface is closed, so ∫ n dA over it is 0),
+    /// for two stones turned at random and pushed into each other.
+    #[test]
+    fn the_overlap_is_the_same_seen_from_either_body() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        let (pa, ca0) = cuboid(Vec3::new(-0.05, -0.04, -0.03), Vec3::new(0.05, 0.04, 0.03));
+        let (pb, cb0) = cuboid(Vec3::new(-0.03, -0.05, -0.04), Vec3::new(0.03, 0.05, 0.04));
+        let mut seen = 0;
+        for _ in 0..50 {
+            let ra = nalgebra::UnitQuaternion::from_euler_angles(
+                rng.random(),
+                rng.random(),
+                rng.random(),
+            );
+            let rb = nalgebra::UnitQuaternion::from_euler_angles(
+                rng.random(),
+                rng.random(),
+                rng.random(),
+            );
+            let shift = Vec3::new(
+                rng.random_range(0.03..0.09),
+                rng.random_range(-0.02..0.02),
+                0.0,
+            );
+            let ca: Vec<Vec3> = ca0.iter().map(|x| ra * x).collect();
+            let cb: Vec<Vec3> = cb0.iter().map(|x| rb * x + shift).collect();
+            let r = shift * 0.5;
+            let (Some(ab), Some(ba)) = (
+                block_overlap(&posed(&pa, &ca), &posed(&pb, &cb), r),
+                block_overlap(&posed(&pb, &cb), &posed(&pa, &ca), r),
+            ) else {
+                continue;
+            };
+            seen += 1;
+            assert!((ab.volume / ba.volume - 1.0).abs() < 1e-9);
+            assert!((ab.centroid - ba.centroid).norm() < 1e-9);
+            assert!((ab.area + ba.area).norm() < 1e-9 * ab.area.norm().max(1e-12));
+        }
+        assert!(seen > 20, "{seen} overlapping pairs");
+    }
+}
