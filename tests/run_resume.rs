@@ -741,3 +741,47 @@ fn frozen_restart_resumes_to_the_same_end_as_a_straight_run() {
     let b = std::fs::read_to_string(resumed.join("history.csv")).unwrap();
     assert_eq!(a.lines().last(), b.lines().last());
 }
+
+/// VOLC across a restart: the frozen version-9 fixture (each contact from the overlap volume,
+/// with the model extensions, LDMP, CDMP and PBND on) resumed ends where an uninterrupted run
+/// of its deck ends, bit for bit, with the same history, on 1 and on 2 threads.
+#[test]
+fn volume_contact_resumes_bit_exactly_on_any_thread_count() {
+    let tmp = tempfile::tempdir().unwrap();
+    let deck = root().join("tests/data/restart-v9/frozen.deck");
+    let mut want = None;
+    for threads in ["1", "2"] {
+        let straight = tmp.path().join(format!("straight{threads}"));
+        let (code, out, err) = run_cmd(&[
+            "run",
+            deck.to_str().unwrap(),
+            "--out",
+            straight.to_str().unwrap(),
+            "--threads",
+            threads,
+            "--quiet",
+            "--no-vtk",
+        ]);
+        assert_eq!(code, 0, "{err}");
+        let h = hash_of(&out);
+        assert_eq!(*want.get_or_insert(h.clone()), h, "{threads} threads");
+        let resumed = tmp.path().join(format!("resumed{threads}"));
+        let fixture = root().join("tests/data/restart-v9/frozen_40");
+        let (code, out, err) = run_cmd(&[
+            "resume",
+            fixture.to_str().unwrap(),
+            "--deck",
+            deck.to_str().unwrap(),
+            "--out",
+            resumed.to_str().unwrap(),
+            "--threads",
+            threads,
+            "--quiet",
+        ]);
+        assert_eq!(code, 0, "{err}");
+        assert_eq!(hash_of(&out), h);
+        let a = std::fs::read_to_string(straight.join("history.csv")).unwrap();
+        let b = std::fs::read_to_string(resumed.join("history.csv")).unwrap();
+        assert_eq!(a.lines().last(), b.lines().last());
+    }
+}

@@ -84,12 +84,25 @@ impl Sums {
 /// A plane n·x = h with unit outward normal n.
 type Plane = (Vec3, f64);
 
-/// Scratch of one thread: the planes of A and of B, a polygon and its clipping buffer.
-type Scratch = (Vec<Plane>, Vec<Plane>, Vec<Vec3>, Vec<Vec3>);
+/// Scratch of one thread, reused from call to call.
+#[derive(Default)]
+struct Scratch {
+    /// Planes clipping A's faces (the first the cull plane), and B's.
+    clip_a: Vec<Plane>,
+    clip_b: Vec<Plane>,
+    /// The faces of A and of B that meet the slab the overlap lies in.
+    faces_a: Vec<usize>,
+    faces_b: Vec<usize>,
+    /// n·x of A's and B's corners.
+    sa: Vec<f64>,
+    sb: Vec<f64>,
+    /// A polygon and its clipping buffer.
+    poly: Vec<Vec3>,
+    tmp: Vec<Vec3>,
+}
 
 thread_local! {
-    static BUF: RefCell<Scratch> =
-        const { RefCell::new((Vec::new(), Vec::new(), Vec::new(), Vec::new())) };
+    static BUF: RefCell<Scratch> = RefCell::new(Scratch::default());
 }
 
 /// Clips the convex polygon in `poly` to n·x ≤ h for every plane, using `tmp` as scratch.
@@ -134,39 +147,90 @@ fn clip(poly: &mut Vec<Vec3>, tmp: &mut Vec<Vec3>, planes: &[Plane]) {
     }
 }
 
-fn planes_of(b: &PosedBlock, out: &mut Vec<Plane>) {
-    out.clear();
-    for f in 0..b.topology.faces.len() {
-        out.push(b.face_plane(f));
-    }
-}
-
-/// Clips every face of `a` to `planes` and adds the pieces to `sums`.
+/// Clips the faces `faces` of `a` to `planes` and adds the pieces to `sums`.
 fn add_faces(
     a: &PosedBlock,
+    faces: &[usize],
     planes: &[Plane],
     of_a: bool,
     sums: &mut Sums,
     poly: &mut Vec<Vec3>,
     tmp: &mut Vec<Vec3>,
 ) {
-    for face in &a.topology.faces {
+    for &f in faces {
         poly.clear();
-        poly.extend(face.iter().map(|&i| a.corners[i]));
+        poly.extend(a.topology.faces[f].iter().map(|&i| a.corners[i]));
         clip(poly, tmp, planes);
         sums.add(poly, of_a);
     }
 }
 
+/// n·x of every corner of `b` into `out`.
+fn heights(b: &PosedBlock, n: &Vec3, out: &mut Vec<f64>) {
+    out.clear();
+    out.extend(b.corners.iter().map(|x| n.dot(x)));
+}
+
 /// The overlap of two convex blocks, with `reference` a point near it (the common plane's
-/// point, for round-off); `None` when they do not overlap.
-pub fn block_overlap(a: &PosedBlock, b: &PosedBlock, reference: Vec3) -> Option<Overlap> {
-    BUF.with_borrow_mut(|(pa, pb, poly, tmp)| {
-        planes_of(a, pa);
-        planes_of(b, pb);
+/// point, for round-off) and `normal` a direction from A towards B (the common plane's);
+/// `None` when they do not overlap.
+///
+/// Only the faces that meet the slab min_B n·x ≤ n·x ≤ max_A n·x take part: A ∩ B lies in
+/// that slab, and within it a convex body is the intersection of the half-spaces of its faces
+/// that meet it (a face that does not cannot bound the body there). So A's faces reaching past
+/// min_B n·x are clipped to the slab's side n·x ≥ min_B and to B's faces reaching short of
+/// max_A n·x, and the other way round; the result is the same as with every face, for far less
+/// work.
+pub fn block_overlap(
+    a: &PosedBlock,
+    b: &PosedBlock,
+    reference: Vec3,
+    normal: &Vec3,
+) -> Option<Overlap> {
+    BUF.with_borrow_mut(|w| {
+        let n = *normal;
+        heights(a, &n, &mut w.sa);
+        heights(b, &n, &mut w.sb);
+        let max_a = w.sa.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let min_b = w.sb.iter().copied().fold(f64::INFINITY, f64::min);
+        if min_b >= max_a {
+            return None;
+        }
+        w.faces_a.clear();
+        w.faces_a.extend(
+            (0..a.topology.faces.len())
+                .filter(|&f| a.topology.faces[f].iter().any(|&i| w.sa[i] > min_b)),
+        );
+        w.faces_b.clear();
+        w.faces_b.extend(
+            (0..b.topology.faces.len())
+                .filter(|&f| b.topology.faces[f].iter().any(|&i| w.sb[i] < max_a)),
+        );
+        w.clip_a.clear();
+        w.clip_a.push((-n, -min_b));
+        w.clip_a.extend(w.faces_b.iter().map(|&f| b.face_plane(f)));
+        w.clip_b.clear();
+        w.clip_b.push((n, max_a));
+        w.clip_b.extend(w.faces_a.iter().map(|&f| a.face_plane(f)));
         let mut sums = Sums::new(reference);
-        add_faces(a, pb, true, &mut sums, poly, tmp);
-        add_faces(b, pa, false, &mut sums, poly, tmp);
+        add_faces(
+            a,
+            &w.faces_a,
+            &w.clip_a,
+            true,
+            &mut sums,
+            &mut w.poly,
+            &mut w.tmp,
+        );
+        add_faces(
+            b,
+            &w.faces_b,
+            &w.clip_b,
+            false,
+            &mut sums,
+            &mut w.poly,
+            &mut w.tmp,
+        );
         sums.finish()
     })
 }
@@ -175,11 +239,26 @@ pub fn block_overlap(a: &PosedBlock, b: &PosedBlock, reference: Vec3) -> Option<
 /// `facing`·(x − `point`) < 0, `facing` the wall's unit normal on the block's side. `None` when
 /// the block does not reach past the wall.
 pub fn wall_overlap(a: &PosedBlock, point: Vec3, facing: Vec3) -> Option<Overlap> {
-    BUF.with_borrow_mut(|(pa, _, poly, tmp)| {
-        pa.clear();
-        pa.push((facing, facing.dot(&point)));
+    BUF.with_borrow_mut(|w| {
+        let h = facing.dot(&point);
+        heights(a, &facing, &mut w.sa);
+        w.faces_a.clear();
+        w.faces_a.extend(
+            (0..a.topology.faces.len())
+                .filter(|&f| a.topology.faces[f].iter().any(|&i| w.sa[i] < h)),
+        );
+        w.clip_a.clear();
+        w.clip_a.push((facing, h));
         let mut sums = Sums::new(point);
-        add_faces(a, pa, true, &mut sums, poly, tmp);
+        add_faces(
+            a,
+            &w.faces_a,
+            &w.clip_a,
+            true,
+            &mut sums,
+            &mut w.poly,
+            &mut w.tmp,
+        );
         sums.finish()
     })
 }
@@ -253,13 +332,15 @@ mod tests {
         let (ps, cs) = cuboid(Vec3::new(-1.0, -1.0, -0.5), Vec3::new(1.0, 1.0, 0.0));
         let cube = posed(&pc, &cc);
         let slab = posed(&ps, &cs);
-        let o = block_overlap(&cube, &slab, Vec3::new(0.05, 0.05, 0.0)).expect("overlap");
+        let o =
+            block_overlap(&cube, &slab, Vec3::new(0.05, 0.05, 0.0), &-Vec3::z()).expect("overlap");
         assert!((o.volume / (0.01 * delta) - 1.0).abs() < 1e-9);
         assert!((o.centroid - Vec3::new(0.05, 0.05, -delta / 2.0)).norm() < 1e-12);
         // The cube (A) moving down grows the overlap: S points from A into B, −z.
         assert!((o.area - Vec3::new(0.0, 0.0, -0.01)).norm() < 1e-12);
         // Swapped roles: S is the slab's surface inside the cube, +z.
-        let o2 = block_overlap(&slab, &cube, Vec3::new(0.05, 0.05, 0.0)).expect("overlap");
+        let o2 =
+            block_overlap(&slab, &cube, Vec3::new(0.05, 0.05, 0.0), &Vec3::z()).expect("overlap");
         assert!((o2.volume / o.volume - 1.0).abs() < 1e-9);
         assert!((o2.area - Vec3::new(0.0, 0.0, 0.01)).norm() < 1e-12);
         // The same against a wall z = 0 facing the cube (+z).
@@ -269,7 +350,7 @@ mod tests {
         assert!((w.area - Vec3::new(0.0, 0.0, -0.01)).norm() < 1e-12);
         // Apart: none.
         let (pf, cf) = cuboid(Vec3::new(0.0, 0.0, 1e-4), Vec3::new(0.1, 0.1, 0.2));
-        assert!(block_overlap(&posed(&pf, &cf), &slab, Vec3::zeros()).is_none());
+        assert!(block_overlap(&posed(&pf, &cf), &slab, Vec3::zeros(), &-Vec3::z()).is_none());
         assert!(wall_overlap(&posed(&pf, &cf), Vec3::zeros(), Vec3::z()).is_none());
     }
 
@@ -283,6 +364,7 @@ mod tests {
             &posed(&pa, &ca),
             &posed(&pb, &cb),
             Vec3::new(0.17, 0.08, 0.05),
+            &Vec3::new(1.0, 1.0, 0.0).normalize(),
         )
         .expect("overlap");
         // The shared box is [0.15, 0.2] × [0.07, 0.1] × [0, 0.1].
@@ -310,7 +392,7 @@ mod tests {
                 .iter()
                 .map(|x| x + Vec3::new(0.0, 0.0, -lowest - 2e-3) + shift)
                 .collect();
-            block_overlap(&posed(&pc, &c), &slab, Vec3::zeros()).expect("overlap")
+            block_overlap(&posed(&pc, &c), &slab, Vec3::zeros(), &-Vec3::z()).expect("overlap")
         };
         let o = at(Vec3::zeros());
         let h = 1e-7;
@@ -336,8 +418,13 @@ mod tests {
         for i in 0..=400 {
             let x = -0.12 + 0.14 * i as f64 / 400.0;
             let (pc, cc) = cuboid(Vec3::new(x, 0.0, -delta), Vec3::new(x + 0.1, 0.1, 0.1));
-            let v = block_overlap(&posed(&pc, &cc), &slab, Vec3::new(0.0, 0.05, 0.0))
-                .map_or(0.0, |o| o.volume);
+            let v = block_overlap(
+                &posed(&pc, &cc),
+                &slab,
+                Vec3::new(0.0, 0.05, 0.0),
+                &-Vec3::z(),
+            )
+            .map_or(0.0, |o| o.volume);
             let over = (0.0 - x).clamp(0.0, 0.1);
             assert!((v - over * 0.1 * delta).abs() < 1e-12, "x {x}: V {v}");
             if let Some(l) = last {
@@ -398,7 +485,8 @@ mod tests {
 
     /// The overlap does not depend on which body is A: the same V and centroid, and S of B
     /// inside A equal and opposite (the overlap's surface is closed, so ∫ n dA over it is 0),
-    /// for two stones turned at random and pushed into each other.
+    /// for two boxes turned at random and pushed into each other; nor on the direction given
+    /// for the first cull.
     #[test]
     fn the_overlap_is_the_same_seen_from_either_body() {
         use rand::{Rng, SeedableRng};
@@ -426,8 +514,8 @@ mod tests {
             let cb: Vec<Vec3> = cb0.iter().map(|x| rb * x + shift).collect();
             let r = shift * 0.5;
             let (Some(ab), Some(ba)) = (
-                block_overlap(&posed(&pa, &ca), &posed(&pb, &cb), r),
-                block_overlap(&posed(&pb, &cb), &posed(&pa, &ca), r),
+                block_overlap(&posed(&pa, &ca), &posed(&pb, &cb), r, &Vec3::x()),
+                block_overlap(&posed(&pb, &cb), &posed(&pa, &ca), r, &-Vec3::x()),
             ) else {
                 continue;
             };
@@ -435,6 +523,81 @@ mod tests {
             assert!((ab.volume / ba.volume - 1.0).abs() < 1e-9);
             assert!((ab.centroid - ba.centroid).norm() < 1e-9);
             assert!((ab.area + ba.area).norm() < 1e-9 * ab.area.norm().max(1e-12));
+            // The culling planes are supporting planes: any direction gives the same overlap.
+            let tilted = Vec3::new(rng.random(), rng.random(), rng.random()).normalize();
+            let other = block_overlap(&posed(&pa, &ca), &posed(&pb, &cb), r, &tilted)
+                .expect("the same overlap");
+            assert!((other.volume / ab.volume - 1.0).abs() < 1e-9);
+            assert!((other.area - ab.area).norm() < 1e-9 * ab.area.norm());
+        }
+        assert!(seen > 20, "{seen} overlapping pairs");
+    }
+
+    /// Against an independent method: the volume of A clipped to every one of B's face
+    /// half-spaces by `geom::clip::clipped_volume` (a polyhedron cut plane by plane, caps
+    /// closed), for random stones pushed into each other; and the faces that meet the slab
+    /// alone give what every face gives.
+    #[test]
+    fn the_volume_agrees_with_clipping_a_by_every_face_of_b() {
+        use crate::engine::scenario::random_stone;
+        use crate::geom::clip::{HalfSpace, clipped_volume};
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+        let mut seen = 0;
+        for _ in 0..60 {
+            let sa = random_stone(&mut rng, 0.04, 20);
+            let sb = random_stone(&mut rng, 0.04, 20);
+            let rot = nalgebra::UnitQuaternion::from_euler_angles(
+                rng.random(),
+                rng.random(),
+                rng.random(),
+            );
+            let dir = Vec3::new(
+                rng.random_range(-1.0..1.0),
+                rng.random_range(-1.0..1.0),
+                0.4,
+            )
+            .normalize();
+            let ca: Vec<Vec3> = sa.corners.clone();
+            let shift = dir * rng.random_range(0.01..0.04);
+            let cb: Vec<Vec3> = sb.corners.iter().map(|x| rot * x + shift).collect();
+            let (a, b) = (posed(&sa, &ca), posed(&sb, &cb));
+            let planes: Vec<HalfSpace> = (0..sb.faces.len())
+                .map(|f| {
+                    let (n, h) = b.face_plane(f);
+                    HalfSpace {
+                        n: [n.x, n.y, n.z],
+                        d: h,
+                    }
+                })
+                .collect();
+            let corners: Vec<[f64; 3]> = ca.iter().map(|x| [x.x, x.y, x.z]).collect();
+            let want = clipped_volume(&corners, &sa.faces, &planes);
+            let n = (b.centroid - a.centroid).normalize();
+            let got = block_overlap(&a, &b, (a.centroid + b.centroid) * 0.5, &n)
+                .map_or(0.0, |o| o.volume);
+            if want > 0.0 {
+                seen += 1;
+            }
+            let brute = {
+                let all_a: Vec<usize> = (0..sa.faces.len()).collect();
+                let all_b: Vec<usize> = (0..sb.faces.len()).collect();
+                let pa: Vec<Plane> = all_a.iter().map(|&f| a.face_plane(f)).collect();
+                let pb: Vec<Plane> = all_b.iter().map(|&f| b.face_plane(f)).collect();
+                let mut sums = Sums::new((a.centroid + b.centroid) * 0.5);
+                let (mut p, mut t) = (Vec::new(), Vec::new());
+                add_faces(&a, &all_a, &pb, true, &mut sums, &mut p, &mut t);
+                add_faces(&b, &all_b, &pa, false, &mut sums, &mut p, &mut t);
+                sums.finish().map_or(0.0, |o| o.volume)
+            };
+            assert!(
+                (got - brute).abs() <= 1e-12 * brute.max(1e-9),
+                "the faces meeting the slab give {got}, every face {brute}"
+            );
+            assert!(
+                (got - want).abs() <= 1e-9 * want.max(1e-9),
+                "overlap {got}, clipped {want}"
+            );
         }
         assert!(seen > 20, "{seen} overlapping pairs");
     }

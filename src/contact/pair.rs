@@ -132,8 +132,8 @@ fn finish(
         history.kind_a = FeatureKind::Unknown;
         history.kind_b = FeatureKind::Unknown;
         let mut plane = r.plane;
-        if let Some((p, pt)) =
-            overlap::block_overlap(a, b, r.plane.point).and_then(|o| overlap::volume_point(&o))
+        if let Some((p, pt)) = overlap::block_overlap(a, b, r.plane.point, &r.plane.normal)
+            .and_then(|o| overlap::volume_point(&o))
         {
             plane = p;
             points.push(pt);
