@@ -96,7 +96,13 @@ struct Scratch {
     /// n·x of A's and B's corners.
     sa: Vec<f64>,
     sb: Vec<f64>,
-    /// A polygon and its clipping buffer.
+    /// The polygon buffers.
+    clipper: Clipper,
+}
+
+/// A polygon and its clipping buffer.
+#[derive(Default)]
+struct Clipper {
     poly: Vec<Vec3>,
     tmp: Vec<Vec3>,
 }
@@ -147,21 +153,24 @@ fn clip(poly: &mut Vec<Vec3>, tmp: &mut Vec<Vec3>, planes: &[Plane]) {
     }
 }
 
-/// Clips the faces `faces` of `a` to `planes` and adds the pieces to `sums`.
-fn add_faces(
-    a: &PosedBlock,
-    faces: &[usize],
-    planes: &[Plane],
-    of_a: bool,
-    sums: &mut Sums,
-    poly: &mut Vec<Vec3>,
-    tmp: &mut Vec<Vec3>,
-) {
-    for &f in faces {
-        poly.clear();
-        poly.extend(a.topology.faces[f].iter().map(|&i| a.corners[i]));
-        clip(poly, tmp, planes);
-        sums.add(poly, of_a);
+impl Clipper {
+    /// Clips the faces `faces` of `a` to `planes` and adds the pieces to `sums` (with their
+    /// vector area where `of_a`).
+    fn add_faces(
+        &mut self,
+        a: &PosedBlock,
+        faces: &[usize],
+        planes: &[Plane],
+        of_a: bool,
+        sums: &mut Sums,
+    ) {
+        for &f in faces {
+            self.poly.clear();
+            self.poly
+                .extend(a.topology.faces[f].iter().map(|&i| a.corners[i]));
+            clip(&mut self.poly, &mut self.tmp, planes);
+            sums.add(&self.poly, of_a);
+        }
     }
 }
 
@@ -213,24 +222,10 @@ pub fn block_overlap(
         w.clip_b.push((n, max_a));
         w.clip_b.extend(w.faces_a.iter().map(|&f| a.face_plane(f)));
         let mut sums = Sums::new(reference);
-        add_faces(
-            a,
-            &w.faces_a,
-            &w.clip_a,
-            true,
-            &mut sums,
-            &mut w.poly,
-            &mut w.tmp,
-        );
-        add_faces(
-            b,
-            &w.faces_b,
-            &w.clip_b,
-            false,
-            &mut sums,
-            &mut w.poly,
-            &mut w.tmp,
-        );
+        w.clipper
+            .add_faces(a, &w.faces_a, &w.clip_a, true, &mut sums);
+        w.clipper
+            .add_faces(b, &w.faces_b, &w.clip_b, false, &mut sums);
         sums.finish()
     })
 }
@@ -250,15 +245,8 @@ pub fn wall_overlap(a: &PosedBlock, point: Vec3, facing: Vec3) -> Option<Overlap
         w.clip_a.clear();
         w.clip_a.push((facing, h));
         let mut sums = Sums::new(point);
-        add_faces(
-            a,
-            &w.faces_a,
-            &w.clip_a,
-            true,
-            &mut sums,
-            &mut w.poly,
-            &mut w.tmp,
-        );
+        w.clipper
+            .add_faces(a, &w.faces_a, &w.clip_a, true, &mut sums);
         sums.finish()
     })
 }
@@ -585,9 +573,9 @@ mod tests {
                 let pa: Vec<Plane> = all_a.iter().map(|&f| a.face_plane(f)).collect();
                 let pb: Vec<Plane> = all_b.iter().map(|&f| b.face_plane(f)).collect();
                 let mut sums = Sums::new((a.centroid + b.centroid) * 0.5);
-                let (mut p, mut t) = (Vec::new(), Vec::new());
-                add_faces(&a, &all_a, &pb, true, &mut sums, &mut p, &mut t);
-                add_faces(&b, &all_b, &pa, false, &mut sums, &mut p, &mut t);
+                let mut c = Clipper::default();
+                c.add_faces(&a, &all_a, &pb, true, &mut sums);
+                c.add_faces(&b, &all_b, &pa, false, &mut sums);
                 sums.finish().map_or(0.0, |o| o.volume)
             };
             assert!(
@@ -600,5 +588,63 @@ mod tests {
             );
         }
         assert!(seen > 20, "{seen} overlapping pairs");
+    }
+
+    /// Continuity where the common-plane points jump: a cube's corner pressed h into a slab
+    /// slides across the slab's edge (corner–face, then corner on the edge, then apart). V
+    /// changes by at most |S|·Δx per step (S = ∂V/∂x), and the VOLC point's depth and
+    /// position change by no more than the step's order, with no jump at the edge.
+    #[test]
+    fn the_volume_point_is_continuous_as_a_corner_crosses_an_edge() {
+        let (ps, cs) = cuboid(Vec3::new(-1.0, -1.0, -0.5), Vec3::new(0.0, 1.0, 0.0));
+        let slab = posed(&ps, &cs);
+        let (pc, c0) = cuboid(Vec3::new(-0.05, -0.05, -0.05), Vec3::new(0.05, 0.05, 0.05));
+        let rot = nalgebra::UnitQuaternion::rotation_between(
+            &Vec3::new(-1.0, -1.0, -1.0),
+            &Vec3::new(0.0, 0.0, -1.0),
+        )
+        .expect("rotation");
+        let turned: Vec<Vec3> = c0.iter().map(|x| rot * x).collect();
+        let low = turned
+            .iter()
+            .min_by(|a, b| a.z.total_cmp(&b.z))
+            .copied()
+            .expect("corners");
+        let h = 4e-4;
+        let steps = 2000;
+        let dx = 4.0 * h / steps as f64;
+        let mut last: Option<(f64, f64, Vec3)> = None;
+        let mut before_edge = 0.0;
+        for i in 0..=steps {
+            // The corner runs from 2h inside the slab's edge x = 0 to 2h beyond it.
+            let x = -2.0 * h + i as f64 * dx;
+            let c: Vec<Vec3> = turned
+                .iter()
+                .map(|p| p - low + Vec3::new(x, 0.0, -h))
+                .collect();
+            let o = block_overlap(&posed(&pc, &c), &slab, Vec3::new(x, 0.0, 0.0), &-Vec3::z());
+            let (v, d, at) = match o.and_then(|o| volume_point(&o).map(|(_, p)| (o, p))) {
+                Some((o, p)) => (o.volume, -p.overlap, p.position),
+                None => (0.0, 0.0, Vec3::new(x, 0.0, 0.0)),
+            };
+            if x < -1.5 * h {
+                // Before the pyramid (√2·h across from its apex) reaches the edge: d = h.
+                assert!((d / h - 1.0).abs() < 1e-6, "x {x}: d {d}");
+                before_edge = v;
+            }
+            if let Some((lv, ld, lat)) = last {
+                let s_max = 3.0 * before_edge / h;
+                assert!(
+                    (v - lv).abs() <= 1.01 * s_max * dx + 1e-18,
+                    "x {x}: V {lv} -> {v}"
+                );
+                assert!((d - ld).abs() <= 50.0 * dx, "x {x}: d {ld} -> {d}");
+                if v > 0.0 && lv > 0.0 {
+                    assert!((at - lat).norm() <= 50.0 * dx, "x {x}: point moved");
+                }
+            }
+            last = Some((v, d, at));
+        }
+        assert_eq!(last.map(|l| l.0), Some(0.0), "apart at the end");
     }
 }
