@@ -145,3 +145,46 @@ fn quick_shear_campaign_against_the_laboratory_and_the_thesis_dem() {
     let over = rows.iter().filter(|r| num(r, "share") > 0.3).count();
     eprintln!("runs with more than 30% of the peak shear force on one contact: {over} of 9");
 }
+
+/// The no24 campaigns that are not run in CI (nine members of 10–30 minutes each: the CPTD one,
+/// VOLC from the loading on, and VOLC with the ring free in z while shearing) plan members
+/// whose decks `bloks3d check` finds valid with the member's library, so they still start;
+/// the VOLC and ring-free templates differ from the no24 one only where their comments say.
+#[test]
+fn the_no24_campaigns_plan_valid_decks() {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let dir = tempfile::tempdir().unwrap();
+    for (k, (file, has)) in [
+        ("examples/shear-campaign-no24/campaign.toml", ""),
+        (
+            "examples/shear-campaign-no24-volc/campaign.toml",
+            "VOLC\n1\n",
+        ),
+        (
+            "examples/shear-campaign-no24-ringfree/campaign.toml",
+            "MBLK\n2\n// master 1 (upper ring): x, y held, free in z",
+        ),
+    ]
+    .iter()
+    .enumerate()
+    {
+        let out = dir.path().join(format!("plan{k}"));
+        let (path, out_s) = (format!("{root}/{file}"), out.to_string_lossy().into_owned());
+        bloks3d(&["campaign", &path, "--slurm", "--dry-run", "--out", &out_s]);
+        let plan: toml::Table = std::fs::read_to_string(out.join("campaign-plan.toml"))
+            .unwrap()
+            .parse()
+            .unwrap();
+        let deck = plan["deck_name"].as_str().unwrap();
+        let members = plan["members"].as_array().unwrap();
+        assert_eq!(members.len(), 9, "{file}");
+        for m in members {
+            let id = m["id"].as_str().unwrap();
+            let lib = m["library"].as_str().unwrap();
+            let member = out.join(id).join(deck);
+            let text = std::fs::read_to_string(&member).unwrap();
+            assert!(text.contains(has), "{file} {id}: no {has:?}");
+            bloks3d(&["check", &member.to_string_lossy(), "--library", lib]);
+        }
+    }
+}
