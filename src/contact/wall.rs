@@ -1,6 +1,7 @@
 //! Block–plane contact (engine.md §4.5 "Block–wall", §4.6 "Against a wall"): the common plane is the
 //! wall itself, facing the block; the gap is the nearest corner's signed distance; there is one
-//! contact point per corner past the wall, with overlap = −depth.
+//! contact point per corner past the wall, with overlap = −depth (under VOLC, one point from the
+//! block's overlap with the half-space behind the wall, [`wall_volume_point`]).
 
 use super::support::PosedBlock;
 use super::{CommonPlane, ContactGeometry, ContactPoint, overlap};
