@@ -49,21 +49,15 @@ impl Command for Cptd {
         )
     }
     fn validate(&self, cx: &mut Validate<'_>) {
-        cx.need_init();
-        let m = &self.mode;
-        if m.value != 0 && m.value != 1 {
-            cx.error_help(
-                m.span,
-                "MODE",
-                format!("must be 0 or 1, found {}", m.value),
-                "1 puts every contact point at its true penetration; 0 keeps the original's rule",
-            );
-        }
+        super::volc::validate_mode(
+            cx,
+            &self.mode,
+            "1 puts every contact point at its true penetration; 0 keeps the original's rule",
+        );
     }
     fn track(&self, _st: &mut DeckState) {}
     fn fmt_records(&self, w: &mut DeckWriter) {
-        w.comment("MODE");
-        w.line(self.mode.value.to_string());
+        super::volc::fmt_mode(&self.mode, w);
     }
 }
 

@@ -38,6 +38,25 @@ pub(super) fn rule_name(r: PointDepth) -> &'static str {
     }
 }
 
+/// The checks of a contact rule's `MODE` (CPTD and VOLC): INIT or RRST before it, 0 or 1.
+pub(super) fn validate_mode(cx: &mut Validate<'_>, mode: &Spanned<i64>, help: &str) {
+    cx.need_init();
+    if mode.value != 0 && mode.value != 1 {
+        cx.error_help(
+            mode.span,
+            "MODE",
+            format!("must be 0 or 1, found {}", mode.value),
+            help,
+        );
+    }
+}
+
+/// How a contact rule's `MODE` is written back (CPTD and VOLC).
+pub(super) fn fmt_mode(mode: &Spanned<i64>, w: &mut DeckWriter) {
+    w.comment("MODE");
+    w.line(mode.value.to_string());
+}
+
 impl Command for Volc {
     /// Sets the contact rule from the next detection on and logs it.
     fn apply(&self, s: &mut Session) -> Result<(), RunError> {
@@ -55,21 +74,15 @@ impl Command for Volc {
         )
     }
     fn validate(&self, cx: &mut Validate<'_>) {
-        cx.need_init();
-        let m = &self.mode;
-        if m.value != 0 && m.value != 1 {
-            cx.error_help(
-                m.span,
-                "MODE",
-                format!("must be 0 or 1, found {}", m.value),
-                "1 takes each contact's depth from the overlap volume; 0 goes back to the original's contact points",
-            );
-        }
+        validate_mode(
+            cx,
+            &self.mode,
+            "1 takes each contact's depth from the overlap volume; 0 goes back to the original's contact points",
+        );
     }
     fn track(&self, _st: &mut DeckState) {}
     fn fmt_records(&self, w: &mut DeckWriter) {
-        w.comment("MODE");
-        w.line(self.mode.value.to_string());
+        fmt_mode(&self.mode, w);
     }
 }
 
