@@ -1382,3 +1382,47 @@ fn volc_valid_and_malformed() {
     let h = err_at("1\nVOLC\n1\n", Dialect::Auto, 2, 1, "VOLC", "order");
     assert!(h.contains("before INIT"), "{h}");
 }
+
+#[test]
+fn runt_valid_and_malformed() {
+    let c = ok(&format!("2\n{INIT2}RUNT\n0.5 0.01 0.1 0.25\n"));
+    let p: &bloks3d::commands::runt::Runt = first(&c);
+    assert_eq!(
+        [
+            p.time.value,
+            p.tprint.value,
+            p.tplot.value,
+            p.trestart.value
+        ],
+        [0.5, 0.01, 0.1, 0.25]
+    );
+    // An interval longer than the run is legal but never written: a warning.
+    let (src, c) = run(
+        &format!("2\n{INIT2}RUNT\n0.5 0.01 0.1 1.0\n"),
+        Dialect::Auto,
+    );
+    let w: Vec<String> = c.diags.iter().map(|d| d.headline(&src)).collect();
+    assert!(
+        w.iter()
+            .any(|h| h.contains("warning") && h.contains("TRESTART") && h.contains("never")),
+        "{w:?}"
+    );
+    for (rec, col, field) in [
+        ("0 0.01 0.1 0.25", 1, "TIME"),
+        ("0.5 -0.01 0.1 0.25", 5, "TPRINT"),
+        ("0.5 0.01 nan 0.25", 10, "TPLOT"),
+    ] {
+        let text = format!("2\n{INIT2}RUNT\n{rec}\n");
+        err_at(&text, Dialect::Auto, 17, col, "RUNT", field);
+    }
+    err_at(
+        &format!("2\n{INIT2}RUNT\n0.5 0.01 0.1\n"),
+        Dialect::Auto,
+        17,
+        12,
+        "RUNT",
+        "TRESTART",
+    );
+    let h = err_at("1\nRUNT\n1 1 1 1\n", Dialect::Auto, 2, 1, "RUNT", "order");
+    assert!(h.contains("before INIT"), "{h}");
+}

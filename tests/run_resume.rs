@@ -785,3 +785,117 @@ fn volume_contact_resumes_bit_exactly_on_any_thread_count() {
         assert_eq!(a.lines().last(), b.lines().last());
     }
 }
+
+/// Stage 1 of `decks/drop-quick.deck` with its last two commands (`ZVEL`, `RUNN 3000 ...`)
+/// replaced by `tail` (two commands), written as a one-stage deck in `dir`.
+fn drop_quick_stage1_with(dir: &Path, name: &str, tail: &str) -> PathBuf {
+    let text = std::fs::read_to_string(root().join(DECK)).unwrap();
+    let stage1 = text.split("// Stage 2").next().unwrap();
+    let head = stage1
+        .split("ZVEL\nRUNN\n3000 100 1000 1000\n")
+        .next()
+        .unwrap();
+    let lib = root().join("libraries/poly12.lib");
+    let deck = format!(
+        "// bloks3d-library: {}\n{head}{tail}CHNG\nGLDGRT 0.02\n",
+        lib.display()
+    );
+    let p = dir.join(name);
+    std::fs::write(&p, deck).unwrap();
+    p
+}
+
+/// RUNT runs round(T / DT) cycles of the DT in force (here set by DTBK from the blocks), with
+/// its output intervals converted the same way: it ends in the state a RUNN of those counts
+/// ends in, bit for bit, and a resume from one of its restarts ends there too, on 1 and 2
+/// threads (deck-format.md RUNT).
+#[test]
+fn runt_runs_its_time_in_cycles_of_dt_and_resumes_bit_exactly() {
+    let tmp = tempfile::tempdir().unwrap();
+    let timed = drop_quick_stage1_with(
+        tmp.path(),
+        "timed.deck",
+        "DTBK\n0.8 2\nRUNT\n0.02 0.001 0.01 0.005\n",
+    );
+    let out = tmp.path().join("timed");
+    let (code, stdout, err) = run_cmd(&[
+        "run",
+        timed.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--threads",
+        "1",
+        "--quiet",
+        "--no-vtk",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let h = hash_of(&stdout);
+    // DT from the log's RUNT line, and the counts it ran.
+    let log = std::fs::read_to_string(out.join("run.log")).unwrap();
+    let line = log
+        .lines()
+        .find(|l| l.contains("RUNT:"))
+        .unwrap_or_else(|| panic!("no RUNT line in {log}"));
+    let dt: f64 = line
+        .split("cycles of DT = ")
+        .nth(1)
+        .and_then(|r| r.split(' ').next())
+        .and_then(|v| v.parse().ok())
+        .unwrap_or_else(|| panic!("no DT in {line}"));
+    let n = (0.02 / dt).round() as u64;
+    let every = [0.001, 0.01, 0.005].map(|t: f64| (t / dt).round() as u64);
+    assert!(line.contains(&format!("= {n} cycles")), "{line}");
+    assert!(n > 100, "DTBK's step {dt} leaves {n} cycles");
+    // Its last print is at the last whole print interval, at that many steps of DT.
+    let hist = std::fs::read_to_string(out.join("history.csv")).unwrap();
+    let last: Vec<&str> = hist.lines().last().unwrap().split(',').collect();
+    let (c, t): (u64, f64) = (last[0].parse().unwrap(), last[1].parse().unwrap());
+    assert_eq!(c, n / every[0] * every[0], "{last:?}");
+    assert!(
+        (t - c as f64 * dt).abs() < 1e-12,
+        "t = {t}, c·DT = {}",
+        c as f64 * dt
+    );
+    // The same counts as a RUNN: the same state.
+    let counted = drop_quick_stage1_with(
+        tmp.path(),
+        "counted.deck",
+        &format!(
+            "DTBK\n0.8 2\nRUNN\n{n} {} {} {}\n",
+            every[0], every[1], every[2]
+        ),
+    );
+    let out2 = tmp.path().join("counted");
+    let (code, stdout, err) = run_cmd(&[
+        "run",
+        counted.to_str().unwrap(),
+        "--out",
+        out2.to_str().unwrap(),
+        "--threads",
+        "2",
+        "--quiet",
+        "--no-vtk",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(hash_of(&stdout), h, "RUNT against RUNN {n}");
+    // Resume from the RUNT's first restart (inside it) on 2 threads.
+    let mid = restarts(&out)
+        .into_iter()
+        .map(|(p, _)| p)
+        .find(|p| p.to_string_lossy().ends_with(&format!("_{}", every[2])))
+        .unwrap_or_else(|| panic!("no restart _{} in {}", every[2], out.display()));
+    let out3 = tmp.path().join("resumed");
+    let (code, stdout, err) = run_cmd(&[
+        "resume",
+        mid.to_str().unwrap(),
+        "--deck",
+        timed.to_str().unwrap(),
+        "--out",
+        out3.to_str().unwrap(),
+        "--threads",
+        "2",
+        "--quiet",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(hash_of(&stdout), h, "resumed from {}", mid.display());
+}

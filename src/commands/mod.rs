@@ -40,7 +40,7 @@ macro_rules! commands {
 commands!(
     cnfg, init, rrst, wrst, genb, genm, chng, zvel, runn, abnd, ebnd, mbnd, mblk, cblk, amat, afrc,
     ehbk, skct, ebkr, cmbc, otpc, otsc, afdm, ahfdm, hrtz, wear, plst, brkg, rest, dtbk, ldmp, cdmp,
-    pbnd, cptd, volc;
+    pbnd, cptd, volc, runt;
     refused: WSNG, MBLKD, RUNSTATIC, RUNDYNAMIC, APIDCF, ACPM
 );
 
@@ -211,6 +211,9 @@ pub struct DeckState {
     pub wrote_zero: bool,
     /// `(NCYCLE, NRESTART)` of each RUNN in this stage: restarts `<base>_<k·NRESTART>`.
     pub runs: Vec<(u64, u64)>,
+    /// RUNTs in this stage: their cycles, so their restarts' numbers, depend on the DT when
+    /// they run.
+    pub timed_runs: usize,
     /// Blocks generated in this stage (GENB, CBLK; GENM LIBRARY slaves are not known here).
     pub generated: usize,
     /// Masters generated in this stage.
@@ -242,6 +245,7 @@ impl Default for DeckState {
             capacity: session::DEFAULT_CAPACITY,
             wrote_zero: false,
             runs: Vec::new(),
+            timed_runs: 0,
             generated: 0,
             masters_generated: 0,
             cycles: 0,
@@ -266,6 +270,7 @@ impl DeckState {
     /// True when this stage writes the restart `<base>_<n>`.
     pub fn writes(&self, n: u64) -> bool {
         (n == 0 && self.wrote_zero)
+            || (n > 0 && self.timed_runs > 0)
             || self
                 .runs
                 .iter()
@@ -286,6 +291,9 @@ impl DeckState {
                     v.extend((1..=c / k).map(|i| format!("_{}", i * k)));
                 }
             }
+        }
+        if self.timed_runs > 0 {
+            v.push("_N (a RUNT's N follow its DT)".to_string());
         }
         v
     }

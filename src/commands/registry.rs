@@ -580,6 +580,7 @@ impl DeckState {
         s.capacity = DeckState::default().capacity;
         s.wrote_zero = false;
         s.runs.clear();
+        s.timed_runs = 0;
         s.generated = 0;
         s.masters_generated = 0;
         s.cycles = 0;
