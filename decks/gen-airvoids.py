@@ -1,8 +1,11 @@
 #!/usr/bin/env python3
 """Writes the air-void decks of thesis 5.4 (Table 5.1): stones of library 2 (AI 570) with the
 characteristic gradation curves a-f (0.45-power chart truncated at 22, 30, 36, 41, 46, 56 mm; top
-size 76 mm) dropped in layers into a 30.5 cm cylinder, shaken by switching gravity, compacted at
--50 m/s2 and trimmed to a fixed height; docs/experiments.md gives what the decks do, and why.
+size 76 mm) dropped in layers at 9.81 m/s2 into a 30.5 cm cylinder (thesis 5.4 step 1), shaken by
+switching gravity, compacted at -50 m/s2 and trimmed to a fixed height; docs/experiments.md gives
+what the decks do, and why. Each contact has its own dashpot (CDMP 0.2) and the time step is set
+from the stones generated so far (DTBK 1.0 4 after every batch), so every stage is a span of
+simulated time (RUNT), not a cycle count.
 
   decks/airvoids-<c>.deck        thesis size: 30.5 cm diameter, trimmed at 61 cm
   decks/airvoids-quick-<c>.deck  CI size: the same cylinder and stones, trimmed at 15 cm
@@ -26,6 +29,12 @@ FRAC = 0.15          # time step fraction of the critical one (as the other deck
 V1 = 0.8601          # mean volume of library 2's prototypes at size 1 (sieve dimension 1)
 FAREST = 0.8144      # largest prototype corner distance at size 1
 SPACING = 0.13       # generation points at least 2 x (76 mm x 0.8144) + TOLCTC apart
+ZETA = 0.2           # CDMP: every contact's damping ratio from its own pair's mass
+DT_SAFETY, DT_POINTS = 1.0, 4   # DTBK: the stable step of the lightest stone on 4 points (a face)
+DROP_G = 9.81        # 5.4 step 1: the stones are dropped at 9.8 m/s2
+LOOSE = 0.40         # a batch is made above the earlier stones packed at this solid fraction
+                     # (60% air voids: looser than any pile they make), a top size ...
+CLEAR = 0.15         # ... and this clearance (m)
 
 SIZES = {
     # name: (trim height above the floor, fill height aimed at, middle region (r, z0, z1) above
@@ -100,11 +109,12 @@ def deck(curve, size):
     # Batches of at most 16 layers (1.7 m): each falls onto the pile, then the next is made.
     per_batch = 16
     nbatch = math.ceil(nlayers / per_batch)
-    mass_min = GAMMA / 9.81 * dmin ** 3
-    dt = FRAC * 2 * math.sqrt(mass_min / kn)
-    cyc = lambda seconds: max(100, int(round(seconds / dt / 100.0)) * 100)
-    gen_z0 = FLOOR + fill + 0.3    # bottom layer of every batch: well above the finished fill
-    top = gen_z0 + (per_batch - 1) * dz
+    # The bottom layer of batch b lies above the pile the earlier batches can make (their mean
+    # volume at the solid fraction LOOSE), a top size and CLEAR; the domain reaches above the
+    # last batch's top layer.
+    area = math.pi * R * R
+    gen_z0 = [FLOOR + b * per_batch * 4 * vs / (area * LOOSE) + D + CLEAR for b in range(nbatch)]
+    top = gen_z0[-1] + (per_batch - 1) * dz
     iz = math.ceil((top + 0.15) / 0.1)
     name = "airvoids-%s" % curve if size == "full" else "airvoids-quick-%s" % curve
     grad = count_cdf(dmin)
@@ -113,7 +123,8 @@ def deck(curve, size):
 // Library 2 (AI 570) stones, mass passing P(d) = (d^0.45 - {dmin_mm:.0f}^0.45)/(76^0.45 - {dmin_mm:.0f}^0.45), d in mm,
 // dropped in {nbatch} batch(es) of up to {per_batch} layers (4 stones a layer) into a {dia:.1f} cm
 // cylinder (a floor and {sides} walls tangent to the circle, all with the stones' Kn, Ks, tan 31 deg),
-// each batch falling at -50 m/s2; then gravity switched to +9.81 and back {switches} time(s) (shaking), -50 m/s2
+// each batch made above the pile and falling at 9.81 m/s2; contact dashpots of damping ratio {zeta} (CDMP),
+// the time step from the stones (DTBK {dts:g} {dtp:g}) after each batch; then gravity switched to +9.81 and back {switches} time(s) (shaking), -50 m/s2
 // (compaction), stones with a corner above {trim_cm:.0f} cm deleted (EHBK), gravity back to -9.81.
 // {nstones} stones generated ({size} size). Written by decks/gen-airvoids.py; docs/experiments.md.
 // Air voids of the trimmed sample (the thesis's measure) and of its middle:
@@ -123,7 +134,7 @@ def deck(curve, size):
 // bloks3d-library: ../libraries/lib02.lib
 """.format(name=name, curve=curve, dmin_mm=dmin * 1000, nbatch=nbatch, per_batch=per_batch,
            dia=200 * R, sides=SIDES, switches=switches, trim_cm=trim * 100, nstones=nstones, size=size,
-           cx=CX, cy=CY, r=R, floor=FLOOR, ztrim="%.2f" % (FLOOR + trim),
+           cx=CX, cy=CY, r=R, zeta=ZETA, dts=DT_SAFETY, dtp=DT_POINTS, floor=FLOOR, ztrim="%.2f" % (FLOOR + trim),
            mr=mr, mz0="%.2f" % (FLOOR + mz0), mz1="%.2f" % (FLOOR + mz1)))
     cmds = []
     cmds.append("""INIT
@@ -142,7 +153,8 @@ def deck(curve, size):
 // gradation by count (GENB draws sizes by count; this count curve makes the mass follow curve {curve})
 {npts}
 {grad}
-// CTDGRT GLDGRT FRAC POWER2 (no global damping: it would cap the fall speed)
+// CTDGRT GLDGRT FRAC POWER2 (no global damping: it would cap the fall speed; CDMP below
+// replaces CTDGRT's one dashpot by each pair's own)
 0.2 0.0 {frac} 1
 // IXBOXES IYBOXES IZBOXES BSIZE
 8 8 {iz} 0.1
@@ -152,35 +164,34 @@ def deck(curve, size):
            dav=(vs / V1) ** (1 / 3), curve=curve, npts=len(grad),
            grad="\n".join("%.6f %.6f" % p for p in grad), frac=FRAC, iz=iz))
     cmds.append(walls())
-    cmds.append("CHNG\nGRAVITY 0.0 0.0 -50.0\n")
+    cmds.append("CDMP\n%g\n" % ZETA)
+    cmds.append("CHNG\nGRAVITY 0.0 0.0 %.2f\n" % -DROP_G)
     left = nstones
-    fall = math.sqrt(2 * (top - FLOOR) / 50.0) + 0.25  # the fall, then bouncing stones settle
+    run = lambda seconds, prints: "RUNT\n%g %g %g %g\n" % (seconds, seconds / prints, seconds, seconds)
     for b in range(nbatch):
         n = min(left, per_batch * 4)
         left -= n
         pts = []
         for l in range(math.ceil(n / 4)):
-            z = gen_z0 + l * dz
+            z = gen_z0[b] + l * dz
             for (x, y) in layers[l % 2]:
                 if len(pts) < n:
                     pts.append((x, y, z))
         cmds.append("GENB\nLIBRARY\n%d\n0\n" % len(pts) + "".join("%.4f %.4f %.4f\n" % p for p in pts))
-        c = cyc(fall)
-        cmds.append("RUNN\n%d %d %d %d\n" % (c, c // 10, c, c))
+        cmds.append("DTBK\n%g %g\n" % (DT_SAFETY, DT_POINTS))
+        # The top layer's fall onto the floor, then 0.25 s for the bouncing stones to settle.
+        fall = math.sqrt(2 * (pts[-1][2] - FLOOR) / DROP_G) + 0.25
+        cmds.append(run(round(fall, 2), 10))
     for _ in range(switches):
         cmds.append("CHNG\nGRAVITY 0.0 0.0 9.81\n")
-        c = cyc(0.05)
-        cmds.append("RUNN\n%d %d %d %d\n" % (c, c, c, c))
+        cmds.append(run(0.05, 1))
         cmds.append("CHNG\nGRAVITY 0.0 0.0 -9.81\n")
-        c = cyc(0.2)
-        cmds.append("RUNN\n%d %d %d %d\n" % (c, c // 4, c, c))
+        cmds.append(run(0.25, 5))
     cmds.append("CHNG\nGRAVITY 0.0 0.0 -50.0\n")
-    c = cyc(compact)
-    cmds.append("RUNN\n%d %d %d %d\n" % (c, c // 6, c, c))
+    cmds.append(run(compact, 6))
     cmds.append("EHBK\n%.3f\n" % (FLOOR + trim))
     cmds.append("CHNG\nGRAVITY 0.0 0.0 -9.81\n")
-    c = cyc(0.1)
-    cmds.append("RUNN\n%d %d %d %d\n" % (c, c // 5, c, c))
+    cmds.append(run(0.1, 5))
     text = "".join(out) + "%d\n" % len(cmds) + "".join(cmds)
     open("decks/%s.deck" % name, "w").write(text)
     return name, nstones

@@ -122,7 +122,6 @@ fn stones(out: &Path) -> Vec<Stone> {
 /// total of their polyhedron volumes, and the sample cut into two halves at mid-height (and
 /// into a core and a ring) gives the whole's solid volume in two parts.
 #[test]
-#[ignore = "draft (issue 19 point 1): not yet run to completion; the drop at -50 m/s2 can overlap stones past the guard (full f, seed 20100) and quick f gave 0.632, outside the band below"]
 fn air_voids_of_the_runs_are_exact_volumes() {
     let pi = std::f64::consts::PI;
     for r in runs().runs.iter().filter(|r| r.seed == SEEDS[0]) {
@@ -165,37 +164,45 @@ fn air_voids_of_the_runs_are_exact_volumes() {
     }
 }
 
-/// What comes out robustly on the quick decks (docs/experiments.md): every air-void value is
-/// that of a random packing of angular stones in a narrow container, between 0.30 and 0.60
-/// (Table 5.1 gives 0.346–0.367 for the thesis's 61 cm samples; the quick sample is only
-/// 15 cm tall, two to seven stones, so the loose layers at the floor, wall and cut weigh
-/// more), and the middle region, away from those boundaries, is denser than the whole sample
-/// on average over the twelve runs.
+/// The boundaries loosen the packing (the wall effect): in every run the middle region, 5 cm
+/// from the wall and 3 cm from the floor and the cut, holds less void than the whole trimmed
+/// sample, whose loose layers at the floor, the wall and the cut (EHBK deletes every stone with
+/// a corner above it, leaving the top layer half empty) weigh heavily in a sample only two to
+/// seven stones tall. Every value is a packing of stones, between 0.25 and 0.75. (An earlier
+/// form of this test asserted 0.30–0.60 on decks that dropped the stones at −50 m/s²; dropped
+/// at the thesis's 9.8 m/s², §5.4 step 1, the quick samples are looser, up to 0.67 for curve e,
+/// so the band was widened and the wall effect asserted instead; docs/experiments.md.)
 #[test]
-#[ignore = "draft (issue 19 point 1): not yet run to completion; the drop at -50 m/s2 can overlap stones past the guard (full f, seed 20100) and quick f gave 0.632, outside the band below"]
-fn air_voids_lie_in_the_band_of_a_random_packing() {
+fn the_middle_of_every_sample_is_denser_than_the_whole() {
     let runs = &runs().runs;
     assert_eq!(runs.len(), CURVES.len() * SEEDS.len());
     for r in runs {
         assert!(
-            (0.30..0.60).contains(&r.whole) && (0.20..0.65).contains(&r.middle),
+            (0.25..0.75).contains(&r.whole) && (0.25..0.75).contains(&r.middle),
             "curve {} seed {}: {} (middle {})",
             r.curve,
             r.seed,
             r.whole,
             r.middle
         );
+        assert!(
+            r.middle < r.whole,
+            "curve {} seed {}: middle {} against whole {}",
+            r.curve,
+            r.seed,
+            r.middle,
+            r.whole
+        );
     }
-    let mean = |f: fn(&Run) -> f64| runs.iter().map(f).sum::<f64>() / runs.len() as f64;
-    let (w, m) = (mean(|r| r.whole), mean(|r| r.middle));
-    assert!(m < w, "middle {m} against whole {w}");
 }
 
-/// Table 5.1's trend, f (the most uniform curve) with the largest air voids: here the mean
-/// over the two seeds of curve f against that of curve c (the thesis's minimum), on the
-/// whole trimmed sample.
+/// Table 5.1's trend from f to c: finer stones fill the voids of the coarse ones, so the
+/// most uniform curve f has more air voids than curve c (the thesis's minimum); here the means
+/// over the two seeds, on the whole trimmed sample. The other half of the thesis's trend, the
+/// voids rising again from c to a as fines push the coarse stones apart, does not come out on
+/// the quick samples: their voids fall steadily from e to a (the table printed here;
+/// docs/experiments.md gives the figures and the full decks' result).
 #[test]
-#[ignore = "draft (issue 19 point 1): not yet run to completion; the drop at -50 m/s2 can overlap stones past the guard (full f, seed 20100) and quick f gave 0.632, outside the band below"]
 fn the_most_uniform_curve_has_more_air_voids_than_curve_c() {
     let runs = &runs().runs;
     let mean = |c: char| {
