@@ -9,6 +9,9 @@ simulated time (RUNT), not a cycle count.
 
   decks/airvoids-<c>.deck        thesis size: 30.5 cm diameter, trimmed at 61 cm
   decks/airvoids-quick-<c>.deck  CI size: the same cylinder and stones, trimmed at 15 cm
+  decks/airvoids-smooth-<c>.deck thesis size, prepared frictionless (the accelerated preparation
+                                 of thesis 6.1): tan phi = 0 on every pair while the stones fall,
+                                 are shaken and compacted, tan 31 deg restored before the trim
 
 Everything below was chosen before any run, and no value is tuned to hit the thesis's numbers.
 Run from the repository root; the decks are checked in (the generation points are not random,
@@ -97,7 +100,7 @@ def walls():
     return "ABND\n%d\n" % (SIDES + 1) + "\n".join(lines) + "\n"
 
 
-def deck(curve, size):
+def deck(curve, size, smooth=False):
     dmin = CURVES[curve]
     trim, fill, (mr, mz0, mz1), kfac, switches, compact = SIZES[size]
     kn, ks = KN * kfac, KS * kfac
@@ -117,6 +120,10 @@ def deck(curve, size):
     top = gen_z0[-1] + (per_batch - 1) * dz
     iz = math.ceil((top + 0.15) / 0.1)
     name = "airvoids-%s" % curve if size == "full" else "airvoids-quick-%s" % curve
+    if smooth:
+        name = "airvoids-smooth-%s" % curve
+    tp = 0.0 if smooth else TANPHI
+    settle = 0.75 if smooth else 0.25   # frictionless stones take longer to come to rest
     grad = count_cdf(dmin)
     out = []
     out.append("""// {name}: air voids of characteristic gradation curve {curve} (thesis 5.4, Table 5.1), bloks3d deck.
@@ -125,7 +132,7 @@ def deck(curve, size):
 // cylinder (a floor and {sides} walls tangent to the circle, all with the stones' Kn, Ks, tan 31 deg),
 // each batch made above the pile and falling at 9.81 m/s2; contact dashpots of damping ratio {zeta} (CDMP),
 // the time step from the stones (DTBK {dts:g} {dtp:g}) after each batch; then gravity switched to +9.81 and back {switches} time(s) (shaking), -50 m/s2
-// (compaction), stones with a corner above {trim_cm:.0f} cm deleted (EHBK), gravity back to -9.81.
+// (compaction), stones with a corner above {trim_cm:.0f} cm deleted (EHBK), gravity back to -9.81.{prep}
 // {nstones} stones generated ({size} size). Written by decks/gen-airvoids.py; docs/experiments.md.
 // Air voids of the trimmed sample (the thesis's measure) and of its middle:
 //   air_voids_cylinder(x={cx}, y={cy}, r={r}, z0={floor}, z1={ztrim})
@@ -134,6 +141,7 @@ def deck(curve, size):
 // bloks3d-library: ../libraries/lib02.lib
 """.format(name=name, curve=curve, dmin_mm=dmin * 1000, nbatch=nbatch, per_batch=per_batch,
            dia=200 * R, sides=SIDES, switches=switches, trim_cm=trim * 100, nstones=nstones, size=size,
+           prep="" if not smooth else "\n// Smooth preparation (thesis 6.1's accelerated one): tan phi = 0 on every pair until the trim, then tan 31 deg;\n// each batch gets %g s more to settle." % (settle - 0.25),
            cx=CX, cy=CY, r=R, zeta=ZETA, dts=DT_SAFETY, dtp=DT_POINTS, floor=FLOOR, ztrim="%.2f" % (FLOOR + trim),
            mr=mr, mz0="%.2f" % (FLOOR + mz0), mz1="%.2f" % (FLOOR + mz1)))
     cmds = []
@@ -160,7 +168,8 @@ def deck(curve, size):
 8 8 {iz} 0.1
 """.format(gamma=GAMMA, kn=kn, ks=ks,
            kwhat="5.4's Kn, Ks, tan 31 deg" if kfac == 1.0 else
-           "5.4's tan 31 deg; Kn, Ks %g of 5.4's (CI scale)" % kfac, tp=TANPHI, esmin=0.5 * dmin, d=D, dmin=dmin,
+           "5.4's tan 31 deg; Kn, Ks %g of 5.4's (CI scale)" % kfac if not smooth else
+           "5.4's Kn, Ks; tan phi 0 until the trim (smooth preparation), then tan 31 deg", tp=tp, esmin=0.5 * dmin, d=D, dmin=dmin,
            dav=(vs / V1) ** (1 / 3), curve=curve, npts=len(grad),
            grad="\n".join("%.6f %.6f" % p for p in grad), frac=FRAC, iz=iz))
     cmds.append(walls())
@@ -180,7 +189,7 @@ def deck(curve, size):
         cmds.append("GENB\nLIBRARY\n%d\n0\n" % len(pts) + "".join("%.4f %.4f %.4f\n" % p for p in pts))
         cmds.append("DTBK\n%g %g\n" % (DT_SAFETY, DT_POINTS))
         # The top layer's fall onto the floor, then 0.25 s for the bouncing stones to settle.
-        fall = math.sqrt(2 * (pts[-1][2] - FLOOR) / DROP_G) + 0.25
+        fall = math.sqrt(2 * (pts[-1][2] - FLOOR) / DROP_G) + settle
         cmds.append(run(round(fall, 2), 10))
     for _ in range(switches):
         cmds.append("CHNG\nGRAVITY 0.0 0.0 9.81\n")
@@ -189,6 +198,9 @@ def deck(curve, size):
         cmds.append(run(0.25, 5))
     cmds.append("CHNG\nGRAVITY 0.0 0.0 -50.0\n")
     cmds.append(run(compact, 6))
+    if smooth:
+        for (i, j) in ((0, 0), (1, 0), (1, 1)):
+            cmds.append("CHNG\nCONTACTPROP %d %d %.1e %.1e %.4f\n" % (i, j, kn, ks, TANPHI))
     cmds.append("EHBK\n%.3f\n" % (FLOOR + trim))
     cmds.append("CHNG\nGRAVITY 0.0 0.0 -9.81\n")
     cmds.append(run(0.1, 5))
@@ -201,3 +213,5 @@ if __name__ == "__main__":
     for size in ("quick", "full"):
         for curve in CURVES:
             print(*deck(curve, size))
+    for curve in CURVES:
+        print(*deck(curve, "full", smooth=True))
