@@ -1,11 +1,10 @@
-//! The tie lateral pull-out measure of thesis §6.3 (decks/gen-tiepush.py): the smooth and the
-//! checkerboard-textured tie of the quick pull-out decks, pushed along +y over a fixed block
-//! (`decks/tiepush-rigid-bed-*.deck`), as a user runs them. On a rigid bed the reaction the
-//! measure reads (`lateral_resistance(axis=+y)`, the largest −fy_mean while pushed) must be
-//! Coulomb's μN: Eq. 2.10's cap Fs ≤ Fn·tan φ with the original's slipping shear dashpot on top
-//! (at most 1%, engine.md §4.7), N the tie's weight plus its vertical load; and the vertical
-//! reaction must carry N. The trend on ballast (textured > smooth) is not asserted: the quick
-//! bed does not show it above its replicate scatter (docs/experiments.md).
+//! The tie lateral pull-out of thesis §6.3 (decks/gen-tiepush.py), as a user runs it. On a rigid
+//! bed (`decks/tiepush-rigid-bed-*.deck`) the reaction the measure reads
+//! (`lateral_resistance(axis=+y)`, the largest −fy_mean while pushed) must be Coulomb's μN:
+//! Eq. 2.10's cap Fs ≤ Fn·tan φ with the original's slipping shear dashpot on top (at most 1%,
+//! engine.md §4.7), N the tie's weight plus its vertical load; and the vertical reaction must
+//! carry N. On ballast: the textured tie against the smooth one (ten pairs, the direction of the
+//! means), and the endless tie before against after tamping (one bed per library).
 
 use bloks3d::campaign::responses::Response;
 use bloks3d::stats::regression::t_quantile;
@@ -158,6 +157,67 @@ fn a_textured_tie_resists_a_lateral_push_more_than_a_smooth_one() {
         mt / ms
     );
     assert!(mt > ms, "mean textured {mt} <= mean smooth {ms}");
+}
+
+/// Runs the tamping campaign `examples/tamping/<name>.toml` with one replicate (its first seed)
+/// into `dir` and returns each library's `resistance`, in the grid's order.
+fn tamping_campaign(dir: &Path, name: &str) -> Vec<(String, f64)> {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/tamping");
+    let text = std::fs::read_to_string(src.join(format!("{name}.toml"))).unwrap();
+    assert!(text.contains("replicates = 3\n"), "{name}.toml: {text}");
+    let deck_in = format!("{name}.deck.in");
+    let text = text
+        .replace("replicates = 3\n", "replicates = 1\n")
+        .replace(
+            &format!("deck = \"{deck_in}\""),
+            &format!("deck = {:?}", src.join(&deck_in).to_string_lossy()),
+        );
+    let file = dir.join(format!("{name}.toml"));
+    std::fs::write(&file, text).unwrap();
+    let out = dir.join(name);
+    let (file_s, out_s) = (
+        file.to_string_lossy().into_owned(),
+        out.to_string_lossy().into_owned(),
+    );
+    bloks3d(
+        &file_s,
+        &[
+            "campaign", &file_s, "--jobs", "2", "--quiet", "--out", &out_s,
+        ],
+    );
+    let text = std::fs::read_to_string(out.join("campaign.csv")).unwrap();
+    let mut lines = text.lines();
+    let head: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |n: &str| head.iter().position(|h| *h == n).unwrap();
+    let (cl, cs, cv) = (col("lib"), col("status"), col("resistance"));
+    lines
+        .map(|l| l.split(',').collect::<Vec<_>>())
+        .map(|r| {
+            assert_eq!(r[cs], "done", "{name}: {r:?}");
+            (r[cl].to_string(), r[cv].parse().unwrap())
+        })
+        .collect()
+}
+
+/// Thesis §6.3 (Fig. 6.12): tamping lowers the tie's lateral resistance. One bed per library
+/// (seed 6300; libraries 1, AI 670, and 4, AI 390), pushed once consolidated and once after
+/// the tines have squeezed and vibrated the cribs: S after < S before for both. The thesis's
+/// other claim, that tamping costs angular stones more, is printed, not asserted: across 18
+/// pairs of three tine designs it came out either way (docs/experiments.md).
+#[test]
+fn tamping_lowers_the_lateral_resistance_on_both_libraries() {
+    let dir = tempfile::tempdir().unwrap();
+    let before = tamping_campaign(dir.path(), "before");
+    let after = tamping_campaign(dir.path(), "after");
+    assert_eq!(before.len(), 2, "{before:?}");
+    for ((lib, b), (lib2, a)) in before.iter().zip(&after) {
+        assert_eq!(lib, lib2);
+        eprintln!(
+            "{lib}: S before {b:.0} N, after {a:.0} N ({:+.0}%)",
+            100.0 * (a / b - 1.0)
+        );
+        assert!(a < b, "{lib}: after tamping {a} N, before {b} N");
+    }
 }
 
 /// The pull-out and tamping campaigns (examples/tie-pullout, examples/tamping) plan members
