@@ -222,7 +222,8 @@ fn tamping_lowers_the_lateral_resistance_on_both_libraries() {
 
 /// The pull-out and tamping campaigns (examples/tie-pullout, examples/tamping) plan members
 /// whose decks `bloks3d check` finds valid with the member's library, so the campaigns that
-/// are not run in CI (tamping: twelve runs, 8 minutes) still start.
+/// are not run whole in CI (tamping: twelve runs, 8 minutes; CI runs one bed per library) still
+/// start.
 #[test]
 fn the_pull_out_and_tamping_campaigns_plan_valid_decks() {
     let root = env!("CARGO_MANIFEST_DIR");
