@@ -35,8 +35,9 @@ SPACING = 0.13       # generation points at least 2 x (76 mm x 0.8144) + TOLCTC 
 ZETA = 0.2           # CDMP: every contact's damping ratio from its own pair's mass
 DT_SAFETY, DT_POINTS = 1.0, 4   # DTBK: the stable step of the lightest stone on 4 points (a face)
 DROP_G = 9.81        # 5.4 step 1: the stones are dropped at 9.8 m/s2
-LOOSE = 0.40         # a batch is made above the earlier stones packed at this solid fraction
-                     # (60% air voids: looser than any pile they make), a top size ...
+LOOSE = 0.30         # a batch is made above the earlier stones packed at this solid fraction
+                     # (70% air voids: the fresh top of a heap with friction is looser than
+                     # 60%, which let batch 7 of curve a be made inside it), a top size ...
 CLEAR = 0.15         # ... and this clearance (m)
 
 SIZES = {
