@@ -189,7 +189,7 @@ def deck(curve, size, smooth=False):
                     pts.append((x, y, z))
         cmds.append("GENB\nLIBRARY\n%d\n0\n" % len(pts) + "".join("%.4f %.4f %.4f\n" % p for p in pts))
         cmds.append("DTBK\n%g %g\n" % (DT_SAFETY, DT_POINTS))
-        # The top layer's fall onto the floor, then 0.25 s for the bouncing stones to settle.
+        # The top layer's fall onto the floor, then `settle` s for the bouncing stones to settle.
         fall = math.sqrt(2 * (pts[-1][2] - FLOOR) / DROP_G) + settle
         cmds.append(run(round(fall, 2), 10))
     for _ in range(switches):
