@@ -15,6 +15,8 @@ use std::collections::BTreeMap;
 use std::path::Path;
 use std::process::Command;
 
+mod common;
+
 fn bloks3d(args: &[&str]) -> String {
     let o = Command::new(env!("CARGO_BIN_EXE_bloks3d"))
         .args(args)
@@ -152,7 +154,6 @@ fn quick_shear_campaign_against_the_laboratory_and_the_thesis_dem() {
 /// the VOLC and ring-free templates differ from the no24 one only where their comments say.
 #[test]
 fn the_no24_campaigns_plan_valid_decks() {
-    let root = env!("CARGO_MANIFEST_DIR");
     let dir = tempfile::tempdir().unwrap();
     for (k, (file, has)) in [
         ("examples/shear-campaign-no24/campaign.toml", ""),
@@ -168,23 +169,16 @@ fn the_no24_campaigns_plan_valid_decks() {
     .iter()
     .enumerate()
     {
-        let out = dir.path().join(format!("plan{k}"));
-        let (path, out_s) = (format!("{root}/{file}"), out.to_string_lossy().into_owned());
-        bloks3d(&["campaign", &path, "--slurm", "--dry-run", "--out", &out_s]);
-        let plan: toml::Table = std::fs::read_to_string(out.join("campaign-plan.toml"))
-            .unwrap()
-            .parse()
-            .unwrap();
-        let deck = plan["deck_name"].as_str().unwrap();
-        let members = plan["members"].as_array().unwrap();
+        let members = common::planned_members(file, &dir.path().join(format!("plan{k}")));
         assert_eq!(members.len(), 9, "{file}");
-        for m in members {
-            let id = m["id"].as_str().unwrap();
-            let lib = m["library"].as_str().unwrap();
-            let member = out.join(id).join(deck);
+        for (member, lib) in members {
             let text = std::fs::read_to_string(&member).unwrap();
-            assert!(text.contains(has), "{file} {id}: no {has:?}");
-            bloks3d(&["check", &member.to_string_lossy(), "--library", lib]);
+            assert!(
+                text.contains(has),
+                "{file} {}: no {has:?}",
+                member.display()
+            );
+            bloks3d(&["check", &member.to_string_lossy(), "--library", &lib]);
         }
     }
 }

@@ -11,6 +11,8 @@ use bloks3d::stats::regression::t_quantile;
 use std::path::Path;
 use std::process::Command;
 
+mod common;
+
 /// tan 35°, the deck's tie–ballast friction.
 const MU: f64 = 0.7002;
 /// The decks' vertical load on the tie (N).
@@ -226,7 +228,6 @@ fn tamping_lowers_the_lateral_resistance_on_both_libraries() {
 /// start.
 #[test]
 fn the_pull_out_and_tamping_campaigns_plan_valid_decks() {
-    let root = env!("CARGO_MANIFEST_DIR");
     let dir = tempfile::tempdir().unwrap();
     for (k, file) in [
         "examples/tie-pullout/smooth.toml",
@@ -239,26 +240,13 @@ fn the_pull_out_and_tamping_campaigns_plan_valid_decks() {
     .iter()
     .enumerate()
     {
-        let out = dir.path().join(format!("plan{k}"));
-        let (path, out_s) = (format!("{root}/{file}"), out.to_string_lossy().into_owned());
-        bloks3d(
-            file,
-            &["campaign", &path, "--slurm", "--dry-run", "--out", &out_s],
-        );
-        let plan: toml::Table = std::fs::read_to_string(out.join("campaign-plan.toml"))
-            .unwrap()
-            .parse()
-            .unwrap();
-        let deck = plan["deck_name"].as_str().unwrap();
-        let members = plan["members"].as_array().unwrap();
+        let members = common::planned_members(file, &dir.path().join(format!("plan{k}")));
         assert!(!members.is_empty(), "{file}: no members");
-        for m in members {
-            let id = m["id"].as_str().unwrap();
-            let lib = m["library"].as_str().unwrap();
-            let member = out.join(id).join(deck).to_string_lossy().into_owned();
+        for (member, lib) in members {
+            let member = member.to_string_lossy().into_owned();
             bloks3d(
-                &format!("{file} {id}"),
-                &["check", &member, "--library", lib],
+                &format!("{file} {member}"),
+                &["check", &member, "--library", &lib],
             );
         }
     }

@@ -75,3 +75,36 @@ pub fn rows_without_wall(csv: &std::path::Path) -> Vec<String> {
         }))
         .collect()
 }
+
+/// Plans the campaign `file` (a path under the repository root) with `--slurm --dry-run` into
+/// `out` and returns each member's deck file and library, in plan order; asserts that planning
+/// succeeds.
+pub fn planned_members(file: &str, out: &std::path::Path) -> Vec<(PathBuf, String)> {
+    let path = root().join(file);
+    let (code, stdout, stderr) = run_cmd(&[
+        "campaign",
+        &path.to_string_lossy(),
+        "--slurm",
+        "--dry-run",
+        "--out",
+        &out.to_string_lossy(),
+    ]);
+    assert_eq!(code, 0, "{file}: {stdout}{stderr}");
+    let plan: toml::Table = std::fs::read_to_string(out.join("campaign-plan.toml"))
+        .unwrap()
+        .parse()
+        .unwrap();
+    let deck = plan["deck_name"].as_str().unwrap();
+    plan["members"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|m| {
+            let id = m["id"].as_str().unwrap();
+            (
+                out.join(id).join(deck),
+                m["library"].as_str().unwrap().to_string(),
+            )
+        })
+        .collect()
+}
