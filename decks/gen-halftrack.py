@@ -1,5 +1,15 @@
 #!/usr/bin/env python3
-"""Writes decks/halftrack-slice-rigid.deck and decks/halftrack-slice-periodic.deck: one tie
+"""Writes the half-track decks of thesis 4.3, 5.5 and 6.2.
+
+Settlement of gradations and shapes (5.5, 6.2): decks/halftrack-lib02-<c>.deck (full: 32 cm of
+ballast, Kn 20 MN/m, 20 pulses) and decks/halftrack-quick-lib02-<c>.deck (CI: the same depth,
+Kn 2 MN/m, 6 pulses) for the characteristic curves a-f with library 2, and the shape campaign
+examples/halftrack-shape/ (libraries 1 and 3, curve f, quick size); `settle_deck` below says
+what each value is and why. `python3 decks/halftrack-settlement.py DECK RUN` prints a run's
+settlement per pulse.
+
+Rigid transverse planes against a periodic boundary (6.2, Fig. 6.9):
+decks/halftrack-slice-rigid.deck and decks/halftrack-slice-periodic.deck: one tie
 spacing (0.508 m along the track, x) of the ballast under a 0.203 m slice of a tie at its rail
 seat (thesis 4.3, Fig. 4.7; a strip 0.207 m wide across the track, y, between frictionless
 walls, on a rough rigid base), loaded by half-sine pulses (Fig. 6.3). The two decks are the same sample and load; they
@@ -23,6 +33,7 @@ down to 152 kPa and lifted away (COMPACTION), the tie (a 0.203 x 0.203 x 0.014 m
 2446 kg/m3) placed on the surface and pressed by a constant 600 N, then 8 half-sine pulses
 of 9402 N at 5 Hz with 0.1 s rest: 120 kN on the whole tie's bearing area (2.591 x 0.203 m,
 228 kPa) taken over the slice's 0.203 x 0.203 m."""
+import math
 import random
 
 L0, L1 = 0.146, 0.654  # the slice along the track (x)
@@ -267,6 +278,265 @@ def deck(kind, seed=19):
     return head + body
 
 
+# --- The settlement decks: gradation curves and shape libraries (thesis 5.5, 6.2) ----------
+#
+# The same slice (one tie spacing along the track, periodic; 0.207 m across between
+# frictionless walls; the rough base), now with the thesis's stones: a shape library and a
+# characteristic gradation curve of the 0.45-power chart (decks/gen-airvoids.py's count curve,
+# top size 76 mm). Every stage is a span of simulated time (RUNT), because DTBK sets the time
+# step from the stones generated, which differ from curve to curve.
+
+def _airvoids():
+    """decks/gen-airvoids.py as a module: its gradation curves and count distribution."""
+    import importlib.util
+    import os
+    here = os.path.dirname(os.path.abspath(__file__))
+    spec = importlib.util.spec_from_file_location("gen_airvoids", os.path.join(here, "gen-airvoids.py"))
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+SETTLE = {
+    # name: (bed depth aimed at (m), contact stiffness Kn (N/m; Ks = Kn/2), pulses, compaction
+    #        time (s))
+    # the thesis's 32 cm of ballast (4.3) and Kn 20 MN/m (the validated granite of 3.2)
+    "full": (0.32, 2.0e7, 20, 0.45),
+    # CI: the same depth (at 12 cm, 1.6 top sizes, the compacted bed did not settle at all
+    # after the first pulse: the tie stands on stone columns on the base), contacts ten times
+    # softer (a time step sqrt(10) times longer), 6 pulses
+    "quick": (0.32, 2.0e6, 6, 0.3),
+}
+SETTLE_PITCH = (L1 - L0) / 3  # 3 generation points along the tie spacing, 0.169 m apart
+SETTLE_FAR = 0.90 * 0.076     # the farthest corner of a 76 mm stone of libraries 1-11 (< 0.9 d)
+SETTLE_DZ = 0.112             # layer spacing: alternate layers shifted half a pitch, so
+                              # neighbours are sqrt(0.0847^2 + 0.112^2) = 0.140 m apart
+SETTLE_LOOSE = 0.20           # a batch is made above the earlier stones at this solid fraction,
+                              # a top size and 0.2 m, 0.8 s after the earlier batch's top layer
+                              # reached the base (the stones heap under the three drop points,
+                              # and a stone landing at 6 m/s with CDMP 0.2 bounces up to 0.5 m
+                              # and lands again 0.7 s later: at 0.30, 0.05 m and 0.15 s, at 0.20,
+                              # 0.10 m and 0.15 s, and at 0.3 s for the plate, a block of curve a
+                              # was made inside a stone)
+SETTLE_LAYERS = 16            # layers per batch (48 stones, 1.7 m from the lowest to the top)
+SETTLE_G = 9.81               # the stones are dropped at 9.81 m/s2 (5.4 step 1): a stone
+                              # landing from the top of a batch meets the pile at about 6 m/s
+                              # (at 2 MN/m the lightest sinks 0.2 of its size into the next)
+SETTLE_REST = 0.1             # s between pulses (Fig. 6.3: 5 Hz half-sines, 0.2 s a cycle)
+
+
+def settle_deck(curve, lib, size):
+    """One settlement deck: stones of `lib` (a library file name without .lib, or a campaign
+    placeholder such as ${lib}) graded by characteristic curve `curve` (a-f)."""
+    av = _airvoids()
+    dmin, D = av.CURVES[curve], av.D
+    depth, kn, pulses, compact = SETTLE[size]
+    ks = 0.5 * kn
+    vs = av.mean_stone_volume(dmin)
+    area = (L1 - L0) * (Y1 - Y0)
+    # Stones for the bed at 40% air voids before compaction.
+    nstones = math.ceil(area * depth * 0.60 / vs)
+    assert 2 * SETTLE_FAR + 0.002 < min(SETTLE_PITCH, math.hypot(0.5 * SETTLE_PITCH, SETTLE_DZ))
+    assert 0.5 * (Y1 - Y0) > SETTLE_FAR
+    cmds = []
+    cmds.append("""INIT
+4
+// E nu gamma: 0 ballast, 1 plate (steel), 2 tie (concrete), 3 the rigid base (concrete)
+5.0e9 0.25 26000.0
+2.0e11 0.3 77000.0
+3.0e10 0.2 24000.0
+3.0e10 0.2 24000.0
+// kn ks tanphi: (0,0) ballast (tan 31 deg, 3.2's granite); (1,0) frictionless walls and plate;
+// (1,1); (2,0) tie on ballast (tan 31 deg); (2,1) (2,2); (3,0) ballast on the rough base
+// (tan phi 0.6); (3,1) (3,2) (3,3)
+{kn:.1e} {ks:.1e} 0.6009
+{kn:.1e} {ks:.1e} 0.0
+{kn:.1e} {ks:.1e} 0.0
+{kn:.1e} {ks:.1e} 0.6009
+{kn:.1e} {ks:.1e} 0.0
+{kn:.1e} {ks:.1e} 0.0
+{kn:.1e} {ks:.1e} 0.6
+{kn:.1e} {ks:.1e} 0.0
+{kn:.1e} {ks:.1e} 0.0
+{kn:.1e} {ks:.1e} 0.0
+// gravity
+0.0 0.0 -9.81
+// ESIZMN ESIZMX BSIZMN BSIZAV
+{esmin:.4f} {d:.3f} {dmin:.3f} {dav:.4f}
+// gradation by count (GENB draws sizes by count; this count curve makes the mass follow curve {curve})
+{npts}
+{grad}
+// CTDGRT GLDGRT FRAC POWER2 (no global damping; CDMP below damps every contact)
+0.2 0.0 0.15 1
+// IXBOXES IYBOXES IZBOXES BSIZE
+8 8 {iz} 0.1
+""".format(kn=kn, ks=ks, esmin=0.5 * dmin, d=D, dmin=dmin, dav=(vs / av.V1) ** (1 / 3),
+           curve=curve, npts=len(av.count_cdf(dmin)),
+           grad="\n".join("%.6f %.6f" % p for p in av.count_cdf(dmin)), iz=0))
+    cmds.append("""ABND
+3
+// the rough base z = 0.1 (material 3: the concrete of the TTCI bridge approach) and the
+// frictionless side walls y = {y0} and {y1}
+3 0.4 0.4 0.1 0 0 1 0
+1 0.4 {y0} 0.4 0 1 0 0
+1 0.4 {y1} 0.4 0 -1 0 0
+""".format(y0=Y0, y1=Y1))
+    cmds.append("// the slice repeats along the track (x) with the tie spacing\nPBND\n1 %g %g\n" % (L0, L1))
+    cmds.append("// no contacts of the tie with the plate (material 1) or of the base (material 3)\n"
+                "// with either\nSKCT\n3\n1 2\n3 1\n3 2\n")
+    cmds.append("// every contact damped at 0.2 of its own critical dashpot\nCDMP\n0.2\n")
+    cmds.append("CHNG\nGRAVITY 0.0 0.0 %.1f\n" % -SETTLE_G)
+    run = lambda seconds, prints: "RUNT\n%g %g %g %g\n" % (seconds, seconds / prints, seconds, seconds)
+    left, made = nstones, 0
+    top = FLOOR
+    while left > 0:
+        n = min(left, 3 * SETTLE_LAYERS)
+        z0 = FLOOR + made * vs / (area * SETTLE_LOOSE) + D + 0.20
+        pts = []
+        for k in range(math.ceil(n / 3)):
+            shift = 0.5 * SETTLE_PITCH * (k % 2)
+            for i in range(3):
+                if len(pts) < n:
+                    x = L0 + (i + 0.5) * SETTLE_PITCH + shift
+                    if x >= L1:
+                        x -= L1 - L0
+                    pts.append((x, 0.5 * (Y0 + Y1), z0 + SETTLE_DZ * k))
+        cmds.append(genb(pts))
+        cmds.append("DTBK\n1 4\n")
+        top = max(top, pts[-1][2])
+        fall = math.sqrt(2 * (pts[-1][2] - FLOOR) / SETTLE_G) + 0.8
+        cmds.append(run(round(fall, 2), 5))
+        left -= n
+        made += n
+    cmds.append("CHNG\nGRAVITY 0.0 0.0 -9.81\n")
+    cmds.append(run(0.2, 4))
+    # The plate over the whole slice, made above the loose bed (its depth at the solid
+    # fraction SETTLE_LOOSE), pressed down to COMPACTION, then lifted 0.3 m.
+    plate_z = FLOOR + nstones * vs / (area * SETTLE_LOOSE) + 0.05
+    # It approaches at 1 m/s: the way down to a bed at 40% air voids, then `compact` s at
+    # the target stress.
+    travel = plate_z - (FLOOR + nstones * vs / (area * 0.60))
+    n = 4
+    blocks = "".join(box_block((L0 + (k + 0.5) * PLATE_PIECE[0], 0.4, plate_z), PLATE_PIECE, 0, 1, 0)
+                     for k in range(n))
+    cmds.append("// compaction plate (master 0, blocks %d-%d): pieces along x, material 1\n"
+                "GENB\nFILE\n%d\n%s" % (nstones, nstones + n - 1, n, blocks))
+    parea = (L1 - L0) * PLATE_PIECE[1]
+    cmds.append("GENM\nFILE\n1\n%d %d 1 1\n" % (n, 8 * n)
+                + "".join("%d %s\n" % (nstones + k, " ".join(str(8 * k + c) for c in range(8)))
+                          for k in range(n))
+                + "// x, y locked; z pressed down to %.0f Pa over %.4f m2 (13 1 = pressure BC,\n"
+                  "// target stress; approach 1 m/s)\n" % (COMPACTION, parea)
+                + "3 1 0 0 1 0 0 0 0 1 0 1 0 1 0 0 0 13 1 2 0 0 -1 %.0f 1.0 %.4f\n" % (COMPACTION, parea))
+    cmds.append(run(round(travel + compact, 2), 5))
+    cmds.append("MBLK\n1\n// the plate lifted 0.3 m at 1 m/s, x and y locked\n"
+                "1 0 3 1 0 0 1 0 0 0 0 1 0 1 0 1 0 0 0 1 0 2 0 0 1 0.3 1.0\n")
+    cmds.append(run(0.35, 5))
+    # The tie slice (0.203 x 0.203 x 0.05 m, master 1) where the plate was made, above the
+    # loose bed and so above the compacted one (the tie and the lifted plate do not touch:
+    # SKCT); it falls onto the bed under its weight.
+    tie_z = plate_z
+    tie_block = box_block((0.4, 0.4, tie_z), (0.203, 0.203, 0.05), 1, 2, 0)
+    cmds.append("// the tie slice (master 1, block %d), material 2\nGENB\nFILE\n1\n%s"
+                % (nstones + n, tie_block))
+    cmds.append("GENM\nFILE\n1\n1 8 1 2\n%d 0 1 2 3 4 5 6 7\n"
+                "// x, y locked, z free: it settles onto the bed\n"
+                "2 1 0 0 1 0 0 0 0 1 0 1 0 1 0 0 0\n" % (nstones + n))
+    cmds.append(run(0.4, 8))
+    cmds.append("MBLK\n1\n// tie: x, y locked; a constant 600 N down on z (its weight adds)\n"
+                "1 1 3 1 0 0 1 0 0 0 0 1 0 1 0 1 0 0 0 2 0 2 0 0 -1 600 0\n")
+    cmds.append(run(0.2, 20))
+    period = 0.5 / 5.0 + SETTLE_REST
+    cmds.append("MBLK\n1\n// tie: x, y locked; 600 N down, plus the pulse train 11 0 2 0 0 -1 "
+                "amplitude f rest duration\n"
+                "1 1 4 1 0 0 1 0 0 0 0 1 0 1 0 1 0 0 0 2 0 2 0 0 -1 600 0 11 0 2 0 0 -1 "
+                "%.0f 5 %g %g\n" % (PULSE, SETTLE_REST, pulses * period))
+    cmds.append("RUNT\n%g %g %g %g\n" % (pulses * period, 0.01, pulses * period, pulses * period))
+    # The simulated time when the pulses start: the sum of the RUNT spans before them. The
+    # settlement is read from REF_LEAD s before it (a print of the 600 N stage, every 0.01 s,
+    # not one interpolated across the first pulse's rise).
+    t_pulses = sum(float(c.split("\n")[1].split()[0]) for c in cmds[:-1] if c.startswith("RUNT"))
+    # The IZBOXES: the domain up to the highest generation point and 0.15 m more.
+    iz = math.ceil((top + 0.15) / 0.1)
+    cmds[0] = cmds[0].replace("8 8 0 0.1", "8 8 %d 0.1" % iz)
+    name = "halftrack-%s%s-%s" % ("quick-" if size == "quick" else "", lib, curve)
+    head = """// {name}: ballast settlement under repeated tie loads (thesis 5.5, 6.2), bloks3d deck.
+// One tie spacing (0.508 m, periodic along the track: PBND) of ballast 0.207 m across under a
+// 0.203 x 0.203 m slice of a tie at its rail seat, on a rough rigid base. Library {lib}, the
+// characteristic gradation curve {curve} ({dmin_mm:.0f}-76 mm, decks/gen-airvoids.py's count curve); Kn
+// {kn:.0e} N/m, Ks {ks:.0e} N/m, tan 31 deg. {nstones} stones dropped at -{g:g} m/s2 in batches
+// ({size} size: {depth_cm:.0f} cm of ballast aimed at), rest at -9.81, a plate over the slice
+// pressed down to {comp:.0f} kPa and lifted, the tie placed and pressed by 600 N, then {pulses}
+// half-sine pulses of {pulse:.0f} N at 5 Hz with {rest:g} s rest (120 kN over the whole tie).
+// Written by decks/gen-halftrack.py; docs/experiments.md.
+// masters.csv: master 1 is the tie, and the pulses start at t = {t0:.4f} s. Its settlement
+// over them, from {lead:g} s before the first to the last half of the rest after the last:
+//   settlement(master=1, from_time={tref:.4f}, loads={nread:g}, hz=5)
+// The air voids of the bed's inside (away from the periodic boundary, below its top; the
+// thesis's samples had 38%, 6.2), from the VTK series (a run without --no-vtk):
+//   air_voids(x0={ax0:.3f}, y0={y0}, z0={floor}, x1={ax1:.3f}, y1={y1}, z1={az1:.2f})
+// bloks3d-library: {libpath}
+""".format(name=name, lib=lib, curve=curve, dmin_mm=1000 * dmin, kn=kn, ks=ks, nstones=nstones,
+           g=SETTLE_G, size=size, depth_cm=100 * depth, comp=COMPACTION / 1000, pulses=pulses,
+           pulse=PULSE, rest=SETTLE_REST, t0=t_pulses, lead=REF_LEAD,
+           tref=t_pulses - REF_LEAD, nread=reading(pulses), ax0=L0 + 0.08, ax1=L1 - 0.08,
+           y0=Y0, y1=Y1, floor=FLOOR, az1=FLOOR + 0.6 * depth,
+           libpath="../libraries/%s.lib" % lib)
+    return name, head + "%d\n" % len(cmds) + "".join(cmds), t_pulses
+
+
+REF_LEAD = 0.02
+
+
+def reading(n):
+    """The `loads` of the settlement response after pulse n: from REF_LEAD s before the
+    pulses to 0.05 s before the end of pulse n's rest, in load cycles of 0.2 s."""
+    return round(n - 0.25 + REF_LEAD * 5.0, 6)
+
+
+SHAPE_TOML = """# Ballast settlement of angular against rounded stones (thesis 6.2, Fig. 6.5): the settlement
+# slice of decks/gen-halftrack.py (quick size, characteristic curve {curve}) with the stones of
+# library 1 (AI 670, cubical and angular) and library 3 (AI 448, cubical, sub-angular to
+# rounded), {reps} replicates each (seeds {seed}-{last}: replicate r of both libraries starts from
+# the same generation points and seed).
+#   bloks3d campaign examples/halftrack-shape/settle.toml --jobs 2
+# The pulses start at t = {t0:.4f} s; settlement_1 and settlement are read in the rest after
+# the first and the last pulse.
+deck = "settle.deck.in"
+out = "out-settle"
+replicates = {reps}
+seed = {seed}
+threads = 1
+
+[grid]
+lib = ["lib01", "lib03"]
+
+[responses]
+settlement_1 = "settlement(master=1, from_time={tref:.4f}, loads={read1:g}, hz=5)"
+settlement = "settlement(master=1, from_time={tref:.4f}, loads={nread:g}, hz=5)"
+
+[slurm]
+time = "00:10:00"
+mem = "1G"
+"""
+SHAPE_CURVE, SHAPE_SEED, SHAPE_REPS = "f", 19, 3
+
+
+def shape_example(folder):
+    """examples/halftrack-shape/: the settlement template (library `${lib}`) and its campaign."""
+    import os
+    name, text, t0 = settle_deck(SHAPE_CURVE, "${lib}", "quick")
+    text = text.replace("../libraries/${lib}.lib", "../../libraries/${lib}.lib")
+    head = ("// examples/halftrack-shape/settle.deck.in: a campaign template (the library is ${lib});\n"
+            "// the quick settlement slice of curve %s.\n" % SHAPE_CURVE)
+    with open(os.path.join(folder, "settle.deck.in"), "w") as f:
+        f.write(head + text)
+    with open(os.path.join(folder, "settle.toml"), "w") as f:
+        f.write(SHAPE_TOML.format(curve=SHAPE_CURVE, reps=SHAPE_REPS, seed=SHAPE_SEED,
+                                  last=SHAPE_SEED + SHAPE_REPS - 1, t0=t0, tref=t0 - REF_LEAD,
+                                  read1=reading(1), nread=reading(SETTLE["quick"][2])))
+
+
 def main():
     import argparse
     import os
@@ -275,6 +545,14 @@ def main():
     ap.add_argument("--seed", type=int, default=19)
     ap.add_argument("--out", default="decks")
     a = ap.parse_args()
+    if a.out == "decks":
+        for size in ("quick", "full"):
+            for curve in "abcdef":
+                name, text, _ = settle_deck(curve, "lib02", size)
+                with open(os.path.join("decks", name + ".deck"), "w") as f:
+                    f.write(text)
+        os.makedirs("examples/halftrack-shape", exist_ok=True)
+        shape_example("examples/halftrack-shape")
     for kind in ("rigid", "periodic"):
         path = os.path.join(a.out, "halftrack-slice-%s.deck" % kind)
         text = deck(kind, a.seed)

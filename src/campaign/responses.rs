@@ -55,8 +55,8 @@ pub const KINDS: &[(&str, &str, &str)] = &[
     ),
     (
         "settlement",
-        "master cycle? loads? hz? from_cycle?",
-        "a master's downward z displacement from its first masters.csv row (or the row at from_cycle) to cycle, or to loads/hz seconds later, m",
+        "master cycle? loads? hz? from_cycle? from_time?",
+        "a master's downward z displacement from its first masters.csv row (or the row at from_cycle, or at simulated time from_time, s) to cycle, or to loads/hz seconds later, m",
     ),
     (
         "air_voids",
@@ -100,6 +100,17 @@ pub enum SettleAt {
     },
 }
 
+/// Where `settlement` starts.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum SettleFrom {
+    /// The master's first row.
+    First,
+    /// A cumulative cycle.
+    Cycle(u64),
+    /// A simulated time (s): a deck of RUNT stages knows its times, not its cycles.
+    Time(f64),
+}
+
 /// A parsed response.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Response {
@@ -128,8 +139,8 @@ pub enum Response {
         master: u64,
         /// Where the settlement is read.
         at: SettleAt,
-        /// The reference row's cycle (default: the master's first row).
-        from_cycle: Option<u64>,
+        /// The reference row (default: the master's first row).
+        from: SettleFrom,
     },
     /// Air voids of an axis-aligned box.
     AirVoids {
@@ -326,11 +337,26 @@ impl Response {
                         );
                     }
                 };
-                Response::Settlement {
-                    master,
-                    at,
-                    from_cycle: count("from_cycle")?,
+                let from = match (count("from_cycle")?, num("from_time")?) {
+                    (None, None) => SettleFrom::First,
+                    (Some(c), None) => SettleFrom::Cycle(c),
+                    (None, Some(t)) if t.is_finite() && t >= 0.0 => SettleFrom::Time(t),
+                    (None, Some(t)) => {
+                        return Err(format!("settlement: expected from_time ≥ 0 (s), found {t}"));
+                    }
+                    (Some(_), Some(_)) => {
+                        return Err(
+                            "settlement: expected from_cycle or from_time, found both".to_string()
+                        );
+                    }
+                };
+                if let (SettleFrom::Time(_), SettleAt::Cycle(_)) = (from, &at) {
+                    return Err(
+                        "settlement: from_time goes with loads=N and hz=F, not with cycle=C"
+                            .to_string(),
+                    );
                 }
+                Response::Settlement { master, at, from }
             }
             "air_voids" => {
                 let lo = [req(num("x0")?), req(num("y0")?), req(num("z0")?)];
@@ -414,11 +440,7 @@ impl Response {
             Response::NormalStressTotalMean => shearing_mean(run, |r| r.normal_stress_total),
             Response::RingUpliftAtPeak => at_peak(run, |r| Some(r.ring_uplift)),
             Response::LargestContactShareAtPeak => at_peak(run, |r| r.largest_contact_share),
-            Response::Settlement {
-                master,
-                at,
-                from_cycle,
-            } => settlement(run, *master, at, *from_cycle),
+            Response::Settlement { master, at, from } => settlement(run, *master, at, *from),
             Response::AirVoids { lo, hi, cycle } => air_voids(run, &Region::aabb(*lo, *hi), *cycle),
             Response::AirVoidsCylinder { axis, r, z, cycle } => air_voids(
                 run,
@@ -612,16 +634,17 @@ fn settlement(
     run: &Path,
     master: u64,
     at: &SettleAt,
-    from_cycle: Option<u64>,
+    from: SettleFrom,
 ) -> Result<f64, ResponseError> {
     let (t, rows) = master_rows(run, master)?;
     let (c, time, z) = (t.col("cycle")?, t.col("time")?, t.col("z")?);
-    let (z0, t0) = match from_cycle {
-        None => (t.num(rows[0], z)?, t.num(rows[0], time)?),
-        Some(fc) => (
+    let (z0, t0) = match from {
+        SettleFrom::First => (t.num(rows[0], z)?, t.num(rows[0], time)?),
+        SettleFrom::Cycle(fc) => (
             interp(&t, &rows, c, z, fc as f64)?,
             interp(&t, &rows, c, time, fc as f64)?,
         ),
+        SettleFrom::Time(ft) => (interp(&t, &rows, time, z, ft)?, ft),
     };
     let z1 = match at {
         SettleAt::Cycle(cy) => interp(&t, &rows, c, z, *cy as f64)?,

@@ -105,6 +105,14 @@ fn settlement_at_a_cycle_and_after_a_load_count() {
     // 2 loads at 20 Hz = 0.1 s after the master's first row (t = 0.1): t = 0.2.
     let s = get("settlement(master=2, loads=2, hz=20)", d.path()).unwrap();
     assert!((s - 0.1).abs() < 1e-12, "{s}");
+    // From a simulated time (a RUNT deck's stage start): z(0.15) = 0.95 for master 0, and
+    // 2 loads at 20 Hz later, t = 0.25, z = 0.8.
+    let s = get(
+        "settlement(master=0, loads=2, hz=20, from_time=0.15)",
+        d.path(),
+    )
+    .unwrap();
+    assert!((s - 0.15).abs() < 1e-12, "{s}");
     let e = get("settlement(master=2, cycle=300)", d.path())
         .unwrap_err()
         .0;
@@ -258,6 +266,18 @@ fn bad_specs_say_what_was_expected() {
             "either cycle=C or both loads=N and hz=F",
         ),
         ("settlement(master=1, cycle=-3)", "whole number"),
+        (
+            "settlement(master=1, loads=1, hz=5, from_cycle=3, from_time=0.2)",
+            "from_cycle or from_time, found both",
+        ),
+        (
+            "settlement(master=1, cycle=3, from_time=0.2)",
+            "from_time goes with loads=N and hz=F",
+        ),
+        (
+            "settlement(master=1, loads=1, hz=5, from_time=-1)",
+            "from_time ≥ 0",
+        ),
         ("air_voids(1,1,1,0,2,2)", "x0 < x1"),
         (
             "air_voids_cylinder(0.5, 0.5, 0, 0, 1)",

@@ -1,0 +1,58 @@
+#!/usr/bin/env python3
+"""The tie's settlement after each load pulse of a settlement run (decks/gen-halftrack.py:
+decks/halftrack-[quick-]lib02-<c>.deck, examples/halftrack-shape), read in the last half of
+the rest after each pulse, from the reference its header names (its
+`settlement(master=1, from_time=T, ...)` line, a print of the static load just before the
+pulses, which start where the header says, "the pulses start at t = T0 s").
+
+    python3 decks/halftrack-settlement.py DECK RUN_FOLDER [--csv OUT.csv]
+
+prints the settlement (mm) after pulses 1, 2, ...; --csv writes `cycles,settlement` (load
+cycles, m) for `bloks3d stats settle --csv OUT.csv --law power` (Eq. 2.3, extrapolated to the
+678,528 load cycles of the TTCI section, thesis 4.3)."""
+import argparse
+import csv
+import os
+import re
+
+PERIOD = 0.2  # s: a 5 Hz half-sine (0.1 s) and 0.1 s rest (Fig. 6.3)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("deck")
+    ap.add_argument("run")
+    ap.add_argument("--csv")
+    a = ap.parse_args()
+    head = open(a.deck).read()
+    m = re.search(r"settlement\(master=(\d+), from_time=([0-9.]+)", head)
+    p = re.search(r"the pulses start at t = ([0-9.]+) s", head)
+    if not (m and p):
+        raise SystemExit("%s: the header names no `settlement(master=M, from_time=T)` or no "
+                         "pulse start" % a.deck)
+    master, tref, t0 = m.group(1), float(m.group(2)), float(p.group(1))
+    with open(os.path.join(a.run, "masters.csv")) as f:
+        tie = [(float(r["time"]), float(r["z"])) for r in csv.DictReader(f) if r["master"] == master]
+    if not tie:
+        raise SystemExit("%s: no rows of master %s" % (a.run, master))
+
+    def z_at(t):
+        return min(tie, key=lambda r: abs(r[0] - t))[1]
+
+    z0 = z_at(tref)
+    out = []
+    n = 1
+    while t0 + (n - 0.25) * PERIOD <= tie[-1][0]:
+        out.append((n, z0 - z_at(t0 + (n - 0.25) * PERIOD)))
+        n += 1
+    print("%s: settlement after pulses 1-%d (mm): %s" % (
+        a.run, len(out), " ".join("%.1f" % (1000 * s) for _, s in out)))
+    if a.csv:
+        with open(a.csv, "w") as f:
+            f.write("cycles,settlement\n")
+            for n, s in out:
+                f.write("%d,%.6e\n" % (n, s))
+
+
+if __name__ == "__main__":
+    main()
