@@ -325,9 +325,12 @@ SETTLE_G = 9.81               # the stones are dropped at 9.81 m/s2 (5.4 step 1)
 SETTLE_REST = 0.1             # s between pulses (Fig. 6.3: 5 Hz half-sines, 0.2 s a cycle)
 
 
-def settle_deck(curve, lib, size):
+def settle_deck(curve, lib, size, rigid=False):
     """One settlement deck: stones of `lib` (a library file name without .lib, or a campaign
-    placeholder such as ${lib}) graded by characteristic curve `curve` (a-f)."""
+    placeholder such as ${lib}) graded by characteristic curve `curve` (a-f); closed along the
+    track by a periodic boundary, or (`rigid`) by two locked frictionless transverse walls (the
+    thesis's rigid transverse planes: masters 0 and 1, blocks 0 and 1, their x reactions in
+    masters.csv)."""
     av = _airvoids()
     dmin, D = av.CURVES[curve], av.D
     depth, kn, pulses, compact = SETTLE[size]
@@ -381,9 +384,21 @@ def settle_deck(curve, lib, size):
 1 0.4 {y0} 0.4 0 1 0 0
 1 0.4 {y1} 0.4 0 -1 0 0
 """.format(y0=Y0, y1=Y1))
-    cmds.append("// the slice repeats along the track (x) with the tie spacing\nPBND\n1 %g %g\n" % (L0, L1))
-    cmds.append("// no contacts of the tie with the plate (material 1) or of the base (material 3)\n"
-                "// with either\nSKCT\n3\n1 2\n3 1\n3 2\n")
+    first = 2 if rigid else 0   # the first stone's block number
+    plate_m, tie_m = (2, 3) if rigid else (0, 1)
+    if rigid:
+        walls_at = len(cmds)
+        cmds.append(None)  # the walls' GENB, once the height they need is known (below)
+        cmds.append("GENM\nFILE\n2\n" + "".join(
+            "1 8 1 1\n%d 0 1 2 3 4 5 6 7\n// x, y, z locked\n"
+            "3 1 0 0 1 0 0 0 0 1 0 1 0 1 0 0 0 1 0 2 0 0 1 0 0\n" % b for b in (0, 1)))
+        cmds.append("// no contacts among the steel parts (material 1), of the tie with them, or "
+                    "of the base\n// (material 3) with either\nSKCT\n4\n1 1\n1 2\n3 1\n3 2\n")
+    else:
+        cmds.append("// the slice repeats along the track (x) with the tie spacing\nPBND\n1 %g %g\n"
+                    % (L0, L1))
+        cmds.append("// no contacts of the tie with the plate (material 1) or of the base "
+                    "(material 3)\n// with either\nSKCT\n3\n1 2\n3 1\n3 2\n")
     cmds.append("// every contact damped at 0.2 of its own critical dashpot\nCDMP\n0.2\n")
     cmds.append("CHNG\nGRAVITY 0.0 0.0 %.1f\n" % -SETTLE_G)
     run = lambda seconds, prints: "RUNT\n%g %g %g %g\n" % (seconds, seconds / prints, seconds, seconds)
@@ -417,51 +432,61 @@ def settle_deck(curve, lib, size):
     # the target stress.
     travel = plate_z - (FLOOR + nstones * vs / (area * 0.60))
     n = 4
-    blocks = "".join(box_block((L0 + (k + 0.5) * PLATE_PIECE[0], 0.4, plate_z), PLATE_PIECE, 0, 1, 0)
-                     for k in range(n))
-    cmds.append("// compaction plate (master 0, blocks %d-%d): pieces along x, material 1\n"
-                "GENB\nFILE\n%d\n%s" % (nstones, nstones + n - 1, n, blocks))
+    blocks = "".join(box_block((L0 + (k + 0.5) * PLATE_PIECE[0], 0.4, plate_z), PLATE_PIECE,
+                               plate_m, 1, 0) for k in range(n))
+    pb = first + nstones   # the plate's first block
+    cmds.append("// compaction plate (master %d, blocks %d-%d): pieces along x, material 1\n"
+                "GENB\nFILE\n%d\n%s" % (plate_m, pb, pb + n - 1, n, blocks))
     parea = (L1 - L0) * PLATE_PIECE[1]
     cmds.append("GENM\nFILE\n1\n%d %d 1 1\n" % (n, 8 * n)
-                + "".join("%d %s\n" % (nstones + k, " ".join(str(8 * k + c) for c in range(8)))
+                + "".join("%d %s\n" % (pb + k, " ".join(str(8 * k + c) for c in range(8)))
                           for k in range(n))
                 + "// x, y locked; z pressed down to %.0f Pa over %.4f m2 (13 1 = pressure BC,\n"
                   "// target stress; approach 1 m/s)\n" % (COMPACTION, parea)
                 + "3 1 0 0 1 0 0 0 0 1 0 1 0 1 0 0 0 13 1 2 0 0 -1 %.0f 1.0 %.4f\n" % (COMPACTION, parea))
     cmds.append(run(round(travel + compact, 2), 5))
     cmds.append("MBLK\n1\n// the plate lifted 0.3 m at 1 m/s, x and y locked\n"
-                "1 0 3 1 0 0 1 0 0 0 0 1 0 1 0 1 0 0 0 1 0 2 0 0 1 0.3 1.0\n")
+                "1 %d 3 1 0 0 1 0 0 0 0 1 0 1 0 1 0 0 0 1 0 2 0 0 1 0.3 1.0\n" % plate_m)
     cmds.append(run(0.35, 5))
     # The tie slice (0.203 x 0.203 x 0.05 m, master 1) where the plate was made, above the
     # loose bed and so above the compacted one (the tie and the lifted plate do not touch:
     # SKCT); it falls onto the bed under its weight.
     tie_z = plate_z
-    tie_block = box_block((0.4, 0.4, tie_z), (0.203, 0.203, 0.05), 1, 2, 0)
-    cmds.append("// the tie slice (master 1, block %d), material 2\nGENB\nFILE\n1\n%s"
-                % (nstones + n, tie_block))
+    tie_block = box_block((0.4, 0.4, tie_z), (0.203, 0.203, 0.05), tie_m, 2, 0)
+    cmds.append("// the tie slice (master %d, block %d), material 2\nGENB\nFILE\n1\n%s"
+                % (tie_m, pb + n, tie_block))
     cmds.append("GENM\nFILE\n1\n1 8 1 2\n%d 0 1 2 3 4 5 6 7\n"
                 "// x, y locked, z free: it settles onto the bed\n"
-                "2 1 0 0 1 0 0 0 0 1 0 1 0 1 0 0 0\n" % (nstones + n))
+                "2 1 0 0 1 0 0 0 0 1 0 1 0 1 0 0 0\n" % (pb + n))
     cmds.append(run(0.4, 8))
     cmds.append("MBLK\n1\n// tie: x, y locked; a constant 600 N down on z (its weight adds)\n"
-                "1 1 3 1 0 0 1 0 0 0 0 1 0 1 0 1 0 0 0 2 0 2 0 0 -1 600 0\n")
+                "1 %d 3 1 0 0 1 0 0 0 0 1 0 1 0 1 0 0 0 2 0 2 0 0 -1 600 0\n" % tie_m)
     cmds.append(run(0.2, 20))
     period = 0.5 / 5.0 + SETTLE_REST
     cmds.append("MBLK\n1\n// tie: x, y locked; 600 N down, plus the pulse train 11 0 2 0 0 -1 "
                 "amplitude f rest duration\n"
-                "1 1 4 1 0 0 1 0 0 0 0 1 0 1 0 1 0 0 0 2 0 2 0 0 -1 600 0 11 0 2 0 0 -1 "
-                "%.0f 5 %g %g\n" % (PULSE, SETTLE_REST, pulses * period))
+                "1 %d 4 1 0 0 1 0 0 0 0 1 0 1 0 1 0 0 0 2 0 2 0 0 -1 600 0 11 0 2 0 0 -1 "
+                "%.0f 5 %g %g\n" % (tie_m, PULSE, SETTLE_REST, pulses * period))
     cmds.append("RUNT\n%g %g %g %g\n" % (pulses * period, 0.01, pulses * period, pulses * period))
     # The simulated time when the pulses start: the sum of the RUNT spans before them. The
     # settlement is read from REF_LEAD s before it (a print of the 600 N stage, every 0.01 s,
     # not one interpolated across the first pulse's rise).
-    t_pulses = sum(float(c.split("\n")[1].split()[0]) for c in cmds[:-1] if c.startswith("RUNT"))
+    t_pulses = sum(float(c.split("\n")[1].split()[0]) for c in cmds[:-1]
+                   if c is not None and c.startswith("RUNT"))
+    if rigid:
+        # Walls 0.1 m thick from the base to 0.15 m above the highest generation point.
+        h = top + 0.15 - FLOOR
+        walls = "".join(box_block((x, 0.5 * (Y0 + Y1), FLOOR + 0.5 * h), (0.1, Y1 - Y0, h), 0, 1, 0)
+                        for x in (L0 - 0.05, L1 + 0.05))
+        cmds[walls_at] = ("// the transverse walls (blocks 0, 1; masters 0, 1), inner faces at "
+                          "x = %g and %g, material 1\nGENB\nFILE\n2\n%s" % (L0, L1, walls))
     # The IZBOXES: the domain up to the highest generation point and 0.15 m more.
     iz = math.ceil((top + 0.15) / 0.1)
     cmds[0] = cmds[0].replace("8 8 0 0.1", "8 8 %d 0.1" % iz)
-    name = "halftrack-%s%s-%s" % ("quick-" if size == "quick" else "", lib, curve)
+    name = "halftrack-%s%s%s-%s" % ("quick-" if size == "quick" else "", "rigid-" if rigid else "",
+                                    lib, curve)
     head = """// {name}: ballast settlement under repeated tie loads (thesis 5.5, 6.2), bloks3d deck.
-// One tie spacing (0.508 m, periodic along the track: PBND) of ballast 0.207 m across under a
+// One tie spacing (0.508 m, {closure}) of ballast 0.207 m across under a
 // 0.203 x 0.203 m slice of a tie at its rail seat, on a rough rigid base. Library {lib}, the
 // characteristic gradation curve {curve} ({dmin_mm:.0f}-76 mm, decks/gen-airvoids.py's count curve); Kn
 // {kn:.0e} N/m, Ks {ks:.0e} N/m, tan 31 deg. {nstones} stones dropped at -{g:g} m/s2 in batches
@@ -469,14 +494,18 @@ def settle_deck(curve, lib, size):
 // pressed down to {comp:.0f} kPa and lifted, the tie placed and pressed by 600 N, then {pulses}
 // half-sine pulses of {pulse:.0f} N at 5 Hz with {rest:g} s rest (120 kN over the whole tie).
 // Written by decks/gen-halftrack.py; docs/experiments.md.
-// masters.csv: master 1 is the tie, and the pulses start at t = {t0:.4f} s. Its settlement
+// masters.csv: master {tie_m} is the tie, and the pulses start at t = {t0:.4f} s. Its settlement
 // over them, from {lead:g} s before the first to the last half of the rest after the last:
-//   settlement(master=1, from_time={tref:.4f}, loads={nread:g}, hz=5)
-// The air voids of the bed's inside (away from the periodic boundary, below its top; the
+//   settlement(master={tie_m}, from_time={tref:.4f}, loads={nread:g}, hz=5){force}
+// The air voids of the bed's inside (0.08 m from the ends of the tie spacing, below its top; the
 // thesis's samples had 38%, 6.2), from the VTK series (a run without --no-vtk):
 //   air_voids(x0={ax0:.3f}, y0={y0}, z0={floor}, x1={ax1:.3f}, y1={y1}, z1={az1:.2f})
 // bloks3d-library: {libpath}
-""".format(name=name, lib=lib, curve=curve, dmin_mm=1000 * dmin, kn=kn, ks=ks, nstones=nstones,
+""".format(closure="closed along the track by two locked frictionless walls" if rigid else
+           "periodic along the track: PBND", tie_m=tie_m,
+           force=("\n// The residual horizontal force: the walls' x reactions (masters 0, 1, fx_mean)."
+                  if rigid else "\n// The residual horizontal force: periodic.csv force_x."),
+           name=name, lib=lib, curve=curve, dmin_mm=1000 * dmin, kn=kn, ks=ks, nstones=nstones,
            g=SETTLE_G, size=size, depth_cm=100 * depth, comp=COMPACTION / 1000, pulses=pulses,
            pulse=PULSE, rest=SETTLE_REST, t0=t_pulses, lead=REF_LEAD,
            tref=t_pulses - REF_LEAD, nread=reading(pulses), ax0=L0 + 0.08, ax1=L1 - 0.08,
@@ -551,6 +580,10 @@ def main():
                 name, text, _ = settle_deck(curve, "lib02", size)
                 with open(os.path.join("decks", name + ".deck"), "w") as f:
                     f.write(text)
+            # Curve d closed by rigid transverse walls, against the periodic deck (Fig. 6.9).
+            name, text, _ = settle_deck("d", "lib02", size, rigid=True)
+            with open(os.path.join("decks", name + ".deck"), "w") as f:
+                f.write(text)
         os.makedirs("examples/halftrack-shape", exist_ok=True)
         shape_example("examples/halftrack-shape")
     for kind in ("rigid", "periodic"):

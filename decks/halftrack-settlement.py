@@ -7,7 +7,10 @@ pulses, which start where the header says, "the pulses start at t = T0 s").
 
     python3 decks/halftrack-settlement.py DECK RUN_FOLDER [--csv OUT.csv]
 
-prints the settlement (mm) after pulses 1, 2, ...; --csv writes `cycles,settlement` (load
+prints the settlement (mm) after pulses 1, 2, ... and the residual horizontal force (Fig.
+6.9's measure: what the stones carry across the periodic boundary, `periodic.csv` force_x, or
+the rigid deck's transverse walls' mean |fx_mean|, N) in the same part of the rest, and before
+the first pulse; --csv writes `cycles,settlement` (load
 cycles, m) for `bloks3d stats settle --csv OUT.csv --law power` (Eq. 2.3, extrapolated to the
 678,528 load cycles of the TTCI section, thesis 4.3)."""
 import argparse
@@ -47,6 +50,24 @@ def main():
         n += 1
     print("%s: settlement after pulses 1-%d (mm): %s" % (
         a.run, len(out), " ".join("%.1f" % (1000 * s) for _, s in out)))
+    def mean_force(lo, hi):
+        v = [fx for t, fx in force if lo <= t <= hi]
+        return sum(v) / len(v) if v else float("nan")
+
+    per = os.path.join(a.run, "periodic.csv")
+    if os.path.exists(per):
+        with open(per) as f:
+            force = [(float(r["time"]), float(r["force_x"])) for r in csv.DictReader(f)]
+
+    else:
+        # The rigid deck: the transverse walls' x reactions (masters 0 and 1), their mean |fx|.
+        with open(os.path.join(a.run, "masters.csv")) as f:
+            force = [(float(r["time"]), abs(float(r["fx_mean"]))) for r in csv.DictReader(f)
+                     if r["master"] in ("0", "1")]
+    before = mean_force(t0 - 0.05, t0)
+    after = [mean_force(t0 + (n - 0.5) * PERIOD, t0 + n * PERIOD) for n, _ in out]
+    print("%s: residual horizontal force before the pulses and after pulses 1-%d (N): %.0f | %s"
+          % (a.run, len(out), before, " ".join("%.0f" % f for f in after)))
     if a.csv:
         with open(a.csv, "w") as f:
             f.write("cycles,settlement\n")
