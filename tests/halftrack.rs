@@ -331,14 +331,19 @@ fn the_shape_campaign_carries_the_pulses_and_settles_cumulatively() {
     );
 }
 
-/// Every settlement deck (quick and full, curves a–f) and every member of the shape campaign is
+/// Every settlement deck (quick and full, curves a–f and the rigid-wall deck) and every member of the shape campaign is
 /// valid (`bloks3d check`), so the decks CI does not run still start.
 #[test]
 fn the_settlement_decks_and_the_shape_campaign_are_valid() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     for size in ["quick-", ""] {
-        for c in ['a', 'b', 'c', 'd', 'e', 'f'] {
-            let deck = root.join(format!("decks/halftrack-{size}lib02-{c}.deck"));
+        // Curves a–f, and curve d closed by rigid transverse walls.
+        let names = ['a', 'b', 'c', 'd', 'e', 'f']
+            .map(|c| format!("lib02-{c}"))
+            .into_iter()
+            .chain(["rigid-lib02-d".to_string()]);
+        for name in names {
+            let deck = root.join(format!("decks/halftrack-{size}{name}.deck"));
             let o = Command::new(env!("CARGO_BIN_EXE_bloks3d"))
                 .arg("check")
                 .arg(&deck)
