@@ -409,13 +409,15 @@ def settle_deck(curve, lib, size, rigid=False):
         z0 = FLOOR + made * vs / (area * SETTLE_LOOSE) + D + 0.20
         pts = []
         for k in range(math.ceil(n / 3)):
-            shift = 0.5 * SETTLE_PITCH * (k % 2)
+            # Between rigid walls a shifted layer would put a stone on a wall: no shift, and the
+            # layers 0.14 m apart instead.
+            shift = 0.0 if rigid else 0.5 * SETTLE_PITCH * (k % 2)
             for i in range(3):
                 if len(pts) < n:
                     x = L0 + (i + 0.5) * SETTLE_PITCH + shift
                     if x >= L1:
                         x -= L1 - L0
-                    pts.append((x, 0.5 * (Y0 + Y1), z0 + SETTLE_DZ * k))
+                    pts.append((x, 0.5 * (Y0 + Y1), z0 + (0.14 if rigid else SETTLE_DZ) * k))
         cmds.append(genb(pts))
         cmds.append("DTBK\n1 4\n")
         top = max(top, pts[-1][2])
@@ -476,8 +478,8 @@ def settle_deck(curve, lib, size, rigid=False):
     if rigid:
         # Walls 0.1 m thick from the base to 0.15 m above the highest generation point.
         h = top + 0.15 - FLOOR
-        walls = "".join(box_block((x, 0.5 * (Y0 + Y1), FLOOR + 0.5 * h), (0.1, Y1 - Y0, h), 0, 1, 0)
-                        for x in (L0 - 0.05, L1 + 0.05))
+        walls = "".join(box_block((x, 0.5 * (Y0 + Y1), FLOOR + 0.5 * h), (0.1, Y1 - Y0, h), m, 1, 0)
+                        for m, x in enumerate((L0 - 0.05, L1 + 0.05)))
         cmds[walls_at] = ("// the transverse walls (blocks 0, 1; masters 0, 1), inner faces at "
                           "x = %g and %g, material 1\nGENB\nFILE\n2\n%s" % (L0, L1, walls))
     # The IZBOXES: the domain up to the highest generation point and 0.15 m more.
