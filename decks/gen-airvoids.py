@@ -76,6 +76,18 @@ def mean_stone_volume(dmin):
     return V1 * num / den
 
 
+def init_sizes(curve):
+    """INIT's size lines for curve `curve`: ESIZMN ESIZMX BSIZMN BSIZAV, then the gradation by
+    count (`count_cdf`)."""
+    dmin = CURVES[curve]
+    grad = count_cdf(dmin)
+    dav = (mean_stone_volume(dmin) / V1) ** (1 / 3)
+    return ("// ESIZMN ESIZMX BSIZMN BSIZAV\n%.4f %.3f %.3f %.4f\n"
+            "// gradation by count (GENB draws sizes by count; this count curve makes the mass "
+            "follow curve %s)\n%d\n%s\n"
+            % (0.5 * dmin, D, dmin, dav, curve, len(grad), "\n".join("%.6f %.6f" % p for p in grad)))
+
+
 def layer_points():
     """Four points per layer at radius 0.09 (the largest stone's bounding sphere clear of the
     walls), alternate layers turned by 45 deg, layers 0.105 m apart: no two bounding spheres
@@ -157,12 +169,7 @@ def deck(curve, size, smooth=False):
 {kn:.1e} {ks:.1e} {tp:.4f}
 // gravity
 0.0 0.0 -9.81
-// ESIZMN ESIZMX BSIZMN BSIZAV
-{esmin:.4f} {d:.3f} {dmin:.3f} {dav:.4f}
-// gradation by count (GENB draws sizes by count; this count curve makes the mass follow curve {curve})
-{npts}
-{grad}
-// CTDGRT GLDGRT FRAC POWER2 (no global damping: it would cap the fall speed; CDMP below
+{sizes}// CTDGRT GLDGRT FRAC POWER2 (no global damping: it would cap the fall speed; CDMP below
 // replaces CTDGRT's one dashpot by each pair's own)
 0.2 0.0 {frac} 1
 // IXBOXES IYBOXES IZBOXES BSIZE
@@ -170,9 +177,8 @@ def deck(curve, size, smooth=False):
 """.format(gamma=GAMMA, kn=kn, ks=ks,
            kwhat="5.4's Kn, Ks, tan 31 deg" if kfac == 1.0 else
            "5.4's tan 31 deg; Kn, Ks %g of 5.4's (CI scale)" % kfac if not smooth else
-           "5.4's Kn, Ks; tan phi 0 until the trim (smooth preparation), then tan 31 deg", tp=tp, esmin=0.5 * dmin, d=D, dmin=dmin,
-           dav=(vs / V1) ** (1 / 3), curve=curve, npts=len(grad),
-           grad="\n".join("%.6f %.6f" % p for p in grad), frac=FRAC, iz=iz))
+           "5.4's Kn, Ks; tan phi 0 until the trim (smooth preparation), then tan 31 deg", tp=tp,
+           sizes=init_sizes(curve), frac=FRAC, iz=iz))
     cmds.append(walls())
     cmds.append("CDMP\n%g\n" % ZETA)
     cmds.append("CHNG\nGRAVITY 0.0 0.0 %.2f\n" % -DROP_G)

@@ -364,18 +364,11 @@ def settle_deck(curve, lib, size, rigid=False):
 {kn:.1e} {ks:.1e} 0.0
 // gravity
 0.0 0.0 -9.81
-// ESIZMN ESIZMX BSIZMN BSIZAV
-{esmin:.4f} {d:.3f} {dmin:.3f} {dav:.4f}
-// gradation by count (GENB draws sizes by count; this count curve makes the mass follow curve {curve})
-{npts}
-{grad}
-// CTDGRT GLDGRT FRAC POWER2 (no global damping; CDMP below damps every contact)
+{sizes}// CTDGRT GLDGRT FRAC POWER2 (no global damping; CDMP below damps every contact)
 0.2 0.0 0.15 1
 // IXBOXES IYBOXES IZBOXES BSIZE
 8 8 {iz} 0.1
-""".format(kn=kn, ks=ks, esmin=0.5 * dmin, d=D, dmin=dmin, dav=(vs / av.V1) ** (1 / 3),
-           curve=curve, npts=len(av.count_cdf(dmin)),
-           grad="\n".join("%.6f %.6f" % p for p in av.count_cdf(dmin)), iz=0))
+""".format(kn=kn, ks=ks, sizes=av.init_sizes(curve), iz=0))
     cmds.append("""ABND
 3
 // the rough base z = 0.1 (material 3: the concrete of the TTCI bridge approach) and the

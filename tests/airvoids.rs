@@ -6,8 +6,9 @@
 
 use bloks3d::campaign::responses::{Response, volume_centroid};
 use std::path::{Path, PathBuf};
-use std::process::Command;
 use std::sync::OnceLock;
+
+mod common;
 
 const CURVES: [char; 6] = ['a', 'b', 'c', 'd', 'e', 'f'];
 const SEEDS: [u64; 2] = [20100, 20101];
@@ -46,44 +47,30 @@ fn runs() -> &'static Runs {
             .iter()
             .flat_map(|&c| SEEDS.iter().map(move |&s| (c, s)))
             .collect();
+        let plan: Vec<common::DeckRun> = jobs
+            .iter()
+            .map(|&(c, s)| common::DeckRun {
+                label: format!("curve {c} seed {s}"),
+                deck: root.join(format!("decks/airvoids-quick-{c}.deck")),
+                out: dir.path().join(format!("{c}-{s}")),
+                args: ["--threads", "1", "--quiet", "--seed", &s.to_string()]
+                    .map(String::from)
+                    .to_vec(),
+            })
+            .collect();
+        common::run_decks_in_pairs(&plan);
         let mut runs = Vec::new();
-        for pair in jobs.chunks(2) {
-            let children: Vec<_> = pair
-                .iter()
-                .map(|&(c, s)| {
-                    let out = dir.path().join(format!("{c}-{s}"));
-                    let child = Command::new(env!("CARGO_BIN_EXE_bloks3d"))
-                        .arg("run")
-                        .arg(root.join(format!("decks/airvoids-quick-{c}.deck")))
-                        .arg("--out")
-                        .arg(&out)
-                        .args(["--threads", "1", "--quiet", "--seed", &s.to_string()])
-                        .stdout(std::process::Stdio::piped())
-                        .stderr(std::process::Stdio::piped())
-                        .spawn()
-                        .expect("start bloks3d");
-                    (c, s, out, child)
-                })
-                .collect();
-            for (curve, seed, out, child) in children {
-                let o = child.wait_with_output().unwrap();
-                assert!(
-                    o.status.success(),
-                    "curve {curve} seed {seed}: exit {:?}\n{}\n{}",
-                    o.status,
-                    String::from_utf8_lossy(&o.stdout),
-                    String::from_utf8_lossy(&o.stderr)
-                );
-                let (whole, middle) = (value(WHOLE, &out), value(MIDDLE, &out));
-                eprintln!("curve {curve} seed {seed}: air voids {whole:.4} (middle {middle:.4})");
-                runs.push(Run {
-                    curve,
-                    seed,
-                    out,
-                    whole,
-                    middle,
-                });
-            }
+        for (&(curve, seed), r) in jobs.iter().zip(&plan) {
+            let out = r.out.clone();
+            let (whole, middle) = (value(WHOLE, &out), value(MIDDLE, &out));
+            eprintln!("curve {curve} seed {seed}: air voids {whole:.4} (middle {middle:.4})");
+            runs.push(Run {
+                curve,
+                seed,
+                out,
+                whole,
+                middle,
+            });
         }
         Runs { _dir: dir, runs }
     })

@@ -105,48 +105,39 @@ fn runs() -> &'static Runs {
             .iter()
             .flat_map(|&c| SEEDS.iter().map(move |&s| (c, s)))
             .collect();
+        let plan: Vec<common::DeckRun> = jobs
+            .iter()
+            .map(|&(c, s)| common::DeckRun {
+                label: format!("curve {c} seed {s}"),
+                deck: deck(c),
+                out: dir.path().join(format!("{c}-{s}")),
+                args: [
+                    "--threads",
+                    "1",
+                    "--quiet",
+                    "--no-vtk",
+                    "--seed",
+                    &s.to_string(),
+                ]
+                .map(String::from)
+                .to_vec(),
+            })
+            .collect();
+        common::run_decks_in_pairs(&plan);
         let mut runs = Vec::new();
-        for pair in jobs.chunks(2) {
-            let children: Vec<_> = pair
-                .iter()
-                .map(|&(c, s)| {
-                    let out = dir.path().join(format!("{c}-{s}"));
-                    let child = Command::new(env!("CARGO_BIN_EXE_bloks3d"))
-                        .arg("run")
-                        .arg(deck(c))
-                        .arg("--out")
-                        .arg(&out)
-                        .args(["--threads", "1", "--quiet", "--no-vtk", "--seed"])
-                        .arg(s.to_string())
-                        .stdout(std::process::Stdio::piped())
-                        .stderr(std::process::Stdio::piped())
-                        .spawn()
-                        .expect("start bloks3d");
-                    (c, s, out, child)
-                })
-                .collect();
-            for (curve, seed, out, child) in children {
-                let o = child.wait_with_output().unwrap();
-                assert!(
-                    o.status.success(),
-                    "curve {curve} seed {seed}: exit {:?}\n{}\n{}",
-                    o.status,
-                    String::from_utf8_lossy(&o.stdout),
-                    String::from_utf8_lossy(&o.stderr)
-                );
-                let spec = header_spec(&std::fs::read_to_string(deck(curve)).unwrap());
-                let settlement = value(&spec, &out);
-                eprintln!(
-                    "curve {curve} seed {seed}: settlement {:.2} mm",
-                    1000.0 * settlement
-                );
-                runs.push(Run {
-                    curve,
-                    seed,
-                    out,
-                    settlement,
-                });
-            }
+        for (&(curve, seed), r) in jobs.iter().zip(&plan) {
+            let spec = header_spec(&std::fs::read_to_string(deck(curve)).unwrap());
+            let settlement = value(&spec, &r.out);
+            eprintln!(
+                "curve {curve} seed {seed}: settlement {:.2} mm",
+                1000.0 * settlement
+            );
+            runs.push(Run {
+                curve,
+                seed,
+                out: r.out.clone(),
+                settlement,
+            });
         }
         Runs { _dir: dir, runs }
     })

@@ -108,3 +108,46 @@ pub fn planned_members(file: &str, out: &std::path::Path) -> Vec<(PathBuf, Strin
         })
         .collect()
 }
+
+/// One run of [`run_decks_in_pairs`]: a label for its messages, the deck, the output folder and
+/// the arguments after `--out OUT`.
+pub struct DeckRun {
+    pub label: String,
+    pub deck: PathBuf,
+    pub out: PathBuf,
+    pub args: Vec<String>,
+}
+
+/// Runs `bloks3d run DECK --out OUT ARGS…` for each run, two at a time (CI's two cores), in
+/// order, and asserts that each succeeds, naming its label and printing its output otherwise.
+pub fn run_decks_in_pairs(runs: &[DeckRun]) {
+    for pair in runs.chunks(2) {
+        let children: Vec<_> = pair
+            .iter()
+            .map(|r| {
+                let child = Command::new(BIN)
+                    .arg("run")
+                    .arg(&r.deck)
+                    .arg("--out")
+                    .arg(&r.out)
+                    .args(&r.args)
+                    .stdout(std::process::Stdio::piped())
+                    .stderr(std::process::Stdio::piped())
+                    .spawn()
+                    .expect("start bloks3d");
+                (r, child)
+            })
+            .collect();
+        for (r, child) in children {
+            let o = child.wait_with_output().unwrap();
+            assert!(
+                o.status.success(),
+                "{}: exit {:?}\n{}\n{}",
+                r.label,
+                o.status,
+                String::from_utf8_lossy(&o.stdout),
+                String::from_utf8_lossy(&o.stderr)
+            );
+        }
+    }
+}
