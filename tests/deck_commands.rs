@@ -1426,3 +1426,24 @@ fn runt_valid_and_malformed() {
     let h = err_at("1\nRUNT\n1 1 1 1\n", Dialect::Auto, 2, 1, "RUNT", "order");
     assert!(h.contains("before INIT"), "{h}");
 }
+
+/// A GENM FILE slave must have been made for its master (its GENB FILE nind), or the run stops
+/// on it: `check` says so first, at the slave's block number, naming both masters.
+#[test]
+fn genm_file_slave_made_for_another_master_is_an_error() {
+    let a = CUBE.replacen("2 0 8 -1 6 0", "2 0 8 0 6 0", 1);
+    let b = a.replacen("0.5 0.5 0.5", "0.8 0.5 0.5", 1);
+    let head = format!(
+        "3\n{INIT2}GENB\nFILE\n2\n{a}{b}GENM\nFILE\n2\n1 8 1 0\n0 0 1 2 3 4 5 6 7\n0\n1 8 1 0\n"
+    );
+    let line = head.lines().count() + 1;
+    let text = format!("{head}1 0 1 2 3 4 5 6 7\n0\n");
+    let m = err_at(&text, Dialect::Auto, line, 1, "GENM", "slave block");
+    assert!(
+        m.contains("block 1 has nind 0") && m.contains("master 1"),
+        "{m}"
+    );
+    // Made for master 1, the second block is a valid slave of it.
+    let b1 = b.replacen("2 0 8 0 6 0", "2 0 8 1 6 0", 1);
+    ok(&text.replace(&b, &b1));
+}

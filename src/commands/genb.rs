@@ -476,7 +476,13 @@ impl Command for Genb {
     }
     fn track(&self, st: &mut DeckState) {
         match self {
-            Genb::File { blocks } => st.add_blocks(blocks.iter().map(|b| Some(b.corners.len()))),
+            Genb::File { blocks } => {
+                st.add_blocks(blocks.iter().map(|b| Some(b.corners.len())));
+                let first = st.block_nind.len() - blocks.len();
+                for (k, b) in blocks.iter().enumerate() {
+                    st.block_nind[first + k] = Some(b.nind.value);
+                }
+            }
             Genb::Library { points, .. } => st.add_blocks(points.iter().map(|_| None)),
         }
         st.wrote_zero = true;

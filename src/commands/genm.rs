@@ -433,10 +433,30 @@ impl Command for Genm {
                 }
             }
             Genm::File(FileBody::Read(ms)) => {
+                // The number each master will get, where the masters before it are known.
+                let mut number = cx.st.masters;
                 for m in ms {
                     check_master_common(cx, &m.mtype, &m.mattype, &m.bcs);
                     for s in &m.slaves {
                         cx.block(&s.block, "slave block");
+                        // A slave must have been made for this master (GENB FILE's nind), as
+                        // the run requires.
+                        let joins = usize::try_from(s.block.value)
+                            .ok()
+                            .and_then(|b| cx.st.block_nind.get(b).copied().flatten());
+                        if let (Some(idx), Some(n)) = (number, joins)
+                            && n != idx as i64
+                        {
+                            cx.error(
+                                s.block.span,
+                                "slave block",
+                                format!(
+                                    "block {} has nind {n} in GENB, so it cannot be a slave of \
+                                     master {idx}",
+                                    s.block.value
+                                ),
+                            );
+                        }
                         for d in &s.dest {
                             if d.value < 0 || d.value >= m.nnode.value {
                                 cx.error(
@@ -451,6 +471,7 @@ impl Command for Genm {
                             }
                         }
                     }
+                    number = number.map(|i| i + 1);
                 }
             }
             Genm::File(FileBody::Deferred { .. }) | Genm::Other(_) => {}

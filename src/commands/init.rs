@@ -463,6 +463,7 @@ impl Command for Init {
         st.npts = Some(self.gradation.len());
         st.blocks = Some(0);
         st.block_nc.clear();
+        st.block_nind.clear();
         st.masters = Some(0);
         st.boundaries = Some(0);
     }

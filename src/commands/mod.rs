@@ -201,6 +201,9 @@ pub struct DeckState {
     pub blocks: Known,
     /// Corner count of each block slot, where the deck says it (GENB FILE, CBLK copies).
     pub block_nc: Vec<Option<usize>>,
+    /// The master each block slot joins (GENB FILE's nind; −1 individual), where the deck says
+    /// it; kept beside `block_nc`.
+    pub block_nind: Vec<Option<i64>>,
     /// Masters.
     pub masters: Known,
     /// Boundary slots.
@@ -240,6 +243,7 @@ impl Default for DeckState {
             npts: None,
             blocks: None,
             block_nc: Vec::new(),
+            block_nind: Vec::new(),
             masters: None,
             boundaries: None,
             capacity: session::DEFAULT_CAPACITY,
@@ -303,6 +307,7 @@ impl DeckState {
         let before = self.block_nc.len();
         self.block_nc.extend(nc);
         let added = self.block_nc.len() - before;
+        self.block_nind.resize(self.block_nc.len(), None);
         self.blocks = self.blocks.map(|b| b + added);
         self.generated += added;
     }

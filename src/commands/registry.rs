@@ -684,6 +684,7 @@ fn forget_counts(state: &mut DeckState) {
     state.npts = None;
     state.blocks = None;
     state.block_nc.clear();
+    state.block_nind.clear();
     state.masters = None;
     state.boundaries = None;
 }
