@@ -4,7 +4,7 @@
 //! (`bloks3d run DECK --seed S`), two at a time, one thread each, the first time a test needs
 //! them (about 2.5 minutes on 2 cores, release profile: `cargo test --release --test airvoids`).
 
-use bloks3d::campaign::responses::{Response, volume_centroid};
+use bloks3d::campaign::responses::volume_centroid;
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
@@ -31,10 +31,7 @@ struct Runs {
 }
 
 fn value(spec: &str, out: &Path) -> f64 {
-    Response::parse(spec)
-        .unwrap()
-        .extract(out)
-        .unwrap_or_else(|e| panic!("{spec}: {}: {e}", out.display()))
+    common::response(spec, out)
 }
 
 fn runs() -> &'static Runs {

@@ -5,7 +5,6 @@
 //! thread each, the first time a test needs them (about 2 minutes on 2 cores, release profile:
 //! `cargo test --release --test halftrack`).
 
-use bloks3d::campaign::responses::Response;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::OnceLock;
@@ -91,10 +90,7 @@ fn spec_value(spec: &str, key: &str) -> f64 {
 }
 
 fn value(spec: &str, out: &Path) -> f64 {
-    Response::parse(spec)
-        .unwrap()
-        .extract(out)
-        .unwrap_or_else(|e| panic!("{spec}: {}: {e}", out.display()))
+    common::response(spec, out)
 }
 
 fn runs() -> &'static Runs {
@@ -334,18 +330,9 @@ fn the_settlement_decks_and_the_shape_campaign_are_valid() {
             .into_iter()
             .chain(["rigid-lib02-d".to_string()]);
         for name in names {
-            let deck = root.join(format!("decks/halftrack-{size}{name}.deck"));
-            let o = Command::new(env!("CARGO_BIN_EXE_bloks3d"))
-                .arg("check")
-                .arg(&deck)
-                .output()
-                .unwrap();
-            assert!(
-                o.status.success(),
-                "{}: {}{}",
-                deck.display(),
-                String::from_utf8_lossy(&o.stdout),
-                String::from_utf8_lossy(&o.stderr)
+            check_valid(
+                &root.join(format!("decks/halftrack-{size}{name}.deck")),
+                &[],
             );
         }
     }
@@ -353,18 +340,23 @@ fn the_settlement_decks_and_the_shape_campaign_are_valid() {
     let members = common::planned_members("examples/halftrack-shape/settle.toml", dir.path());
     assert_eq!(members.len(), 6);
     for (member, lib) in members {
-        let o = Command::new(env!("CARGO_BIN_EXE_bloks3d"))
-            .arg("check")
-            .arg(&member)
-            .args(["--library", &lib])
-            .output()
-            .unwrap();
-        assert!(
-            o.status.success(),
-            "{}: {}{}",
-            member.display(),
-            String::from_utf8_lossy(&o.stdout),
-            String::from_utf8_lossy(&o.stderr)
-        );
+        check_valid(&member, &["--library", &lib]);
     }
+}
+
+/// `bloks3d check DECK ARGS…` succeeds, or the test fails with its output.
+fn check_valid(deck: &Path, args: &[&str]) {
+    let o = Command::new(env!("CARGO_BIN_EXE_bloks3d"))
+        .arg("check")
+        .arg(deck)
+        .args(args)
+        .output()
+        .unwrap();
+    assert!(
+        o.status.success(),
+        "{}: {}{}",
+        deck.display(),
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    );
 }

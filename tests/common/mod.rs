@@ -151,3 +151,12 @@ pub fn run_decks_in_pairs(runs: &[DeckRun]) {
         }
     }
 }
+
+/// A campaign response (`Response::parse` syntax, docs/campaigns.md) read from a run's output
+/// folder; panics naming the spec and the folder when it cannot be read.
+pub fn response(spec: &str, out: &std::path::Path) -> f64 {
+    bloks3d::campaign::responses::Response::parse(spec)
+        .unwrap()
+        .extract(out)
+        .unwrap_or_else(|e| panic!("{spec}: {}: {e}", out.display()))
+}
