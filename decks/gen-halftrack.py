@@ -322,18 +322,63 @@ SETTLE_LAYERS = 16            # layers per batch (48 stones, 1.7 m from the lowe
 SETTLE_G = 9.81               # the stones are dropped at 9.81 m/s2 (5.4 step 1): a stone
                               # landing from the top of a batch meets the pile at about 6 m/s
                               # (at 2 MN/m the lightest sinks 0.2 of its size into the next)
-SETTLE_REST = 0.1             # s between pulses (Fig. 6.3: 5 Hz half-sines, 0.2 s a cycle)
+SETTLE_HZ = 5.0               # the load frequency of the gradation decks (Hz)
 
 
-def settle_deck(curve, lib, size, rigid=False):
+def pulse_times(hz):
+    """(half-sine duration, rest) in s of one load cycle at `hz` (thesis 6.2, Fig. 6.3: the
+    1 Hz cycle is a 0.5 s half-sine and 0.5 s of rest; at f Hz each half lasts 1/(2f) s, so
+    at 5 Hz 0.1 s of pulse and 0.1 s of rest)."""
+    return 0.5 / hz, 0.5 / hz
+
+
+TRACK_CSV = "halftrack-track-load.csv"  # in decks/: one car's tie load (Fig. 4.4), see track_load
+TRACK_SHARE = 0.203 / (2.591 / 2)       # the slice's share of the half tie's load (0.203 m of 1.2955)
+TRACK_READ = 0.05                       # s: each track cycle is read this long before its end
+
+
+def track_load(source=None):
+    """(cycle duration s, peak N) of the committed one-car tie load `decks/TRACK_CSV`; with
+    `source` (the tie_load.csv that `bloks3d track` writes with its defaults: the TTCI car of
+    thesis Table 4.1 at 64 km/h, Fig. 4.4) it first rewrites that file: the rows from 0.15 s
+    before the load first reaches 5% of its peak to 0.3 s after it last does (the uplift
+    ahead of and behind the trucks and a rest included), times from 0."""
+    import os
+    here = os.path.join(os.path.dirname(os.path.abspath(__file__)), TRACK_CSV)
+    if source:
+        rows = [tuple(map(float, l.split(",")[:2])) for l in open(source).read().split("\n")[1:]
+                if l.strip()]
+        peak = max(f for _, f in rows)
+        hot = [t for t, f in rows if abs(f) >= 0.05 * peak]
+        t0, t1 = hot[0] - 0.15, hot[-1] + 0.3
+        keep = [(t, f) for t, f in rows if t0 <= t <= t1]
+        with open(here, "w") as f:
+            f.write("# one TTCI car over the tie (thesis Table 4.1, Fig. 4.4): `bloks3d track` with its\n"
+                    "# defaults, tie_load.csv from %.4f to %.4f s, times shifted to 0; written by\n"
+                    "# decks/gen-halftrack.py --track-load\ntime_s,force_n\n" % (t0, t1))
+            for t, v in keep:
+                f.write("%.9f,%.6f\n" % (t - keep[0][0], v))
+    rows = [tuple(map(float, l.split(","))) for l in open(here).read().split("\n")
+            if l and l[0] not in "#t"]
+    return rows[-1][0], max(f for _, f in rows)
+
+
+def settle_deck(curve, lib, size, rigid=False, hz=SETTLE_HZ, pulses=None, track=False):
     """One settlement deck: stones of `lib` (a library file name without .lib, or a campaign
     placeholder such as ${lib}) graded by characteristic curve `curve` (a-f); closed along the
     track by a periodic boundary, or (`rigid`) by two locked frictionless transverse walls (the
     thesis's rigid transverse planes: masters 0 and 1, blocks 0 and 1, their x reactions in
-    masters.csv)."""
+    masters.csv). Load cycles at `hz` (`pulse_times`); `pulses` replaces the size's count.
+    `track`: instead of the half-sines, `pulses` cycles of the track model's tie load (Fig. 4.4,
+    `track_load`) times TRACK_SHARE, one BC 12 table and one RUNT of its length per cycle."""
     av = _airvoids()
     dmin, D = av.CURVES[curve], av.D
-    depth, kn, pulses, compact = SETTLE[size]
+    depth, kn, size_pulses, compact = SETTLE[size]
+    pulses = size_pulses if pulses is None else pulses
+    pulse_s, rest = pulse_times(hz)
+    if track:
+        cycle_s, track_peak = track_load()
+        hz = 1.0 / cycle_s
     ks = 0.5 * kn
     vs = av.mean_stone_volume(dmin)
     area = (L1 - L0) * (Y1 - Y0)
@@ -457,17 +502,28 @@ def settle_deck(curve, lib, size, rigid=False):
     cmds.append("MBLK\n1\n// tie: x, y locked; a constant 600 N down on z (its weight adds)\n"
                 "1 %d 3 1 0 0 1 0 0 0 0 1 0 1 0 1 0 0 0 2 0 2 0 0 -1 600 0\n" % tie_m)
     cmds.append(run(0.2, 20))
-    period = 0.5 / 5.0 + SETTLE_REST
-    cmds.append("MBLK\n1\n// tie: x, y locked; 600 N down, plus the pulse train 11 0 2 0 0 -1 "
-                "amplitude f rest duration\n"
-                "1 %d 4 1 0 0 1 0 0 0 0 1 0 1 0 1 0 0 0 2 0 2 0 0 -1 600 0 11 0 2 0 0 -1 "
-                "%.0f 5 %g %g\n" % (tie_m, PULSE, SETTLE_REST, pulses * period))
-    cmds.append("RUNT\n%g %g %g %g\n" % (pulses * period, 0.01, pulses * period, pulses * period))
     # The simulated time when the pulses start: the sum of the RUNT spans before them. The
     # settlement is read from REF_LEAD s before it (a print of the 600 N stage, every 0.01 s,
     # not one interpolated across the first pulse's rise).
-    t_pulses = sum(float(c.split("\n")[1].split()[0]) for c in cmds[:-1]
+    t_pulses = sum(float(c.split("\n")[1].split()[0]) for c in cmds
                    if c is not None and c.startswith("RUNT"))
+    if track:
+        # One car a cycle: the table restarts with each MBLK (its times count from the BC's
+        # start), so every cycle is the same Fig. 4.4 history.
+        for k in range(pulses):
+            cmds.append("MBLK\n1\n// car %d: tie x, y locked; 600 N down, plus the track model's tie "
+                        "load times %.5f\n// (12 0 2 0 0 -1 scale FILE)\n"
+                        "1 %d 4 1 0 0 1 0 0 0 0 1 0 1 0 1 0 0 0 2 0 2 0 0 -1 600 0 12 0 2 0 0 -1 "
+                        "%.5f %s\n" % (k + 1, TRACK_SHARE, tie_m, TRACK_SHARE, TRACK_CSV))
+            cmds.append("RUNT\n%.10g 0.01 %.10g %.10g\n" % (cycle_s, cycle_s, cycle_s))
+    else:
+        period = pulse_s + rest
+        cmds.append("MBLK\n1\n// tie: x, y locked; 600 N down, plus the pulse train 11 0 2 0 0 -1 "
+                    "amplitude f rest duration\n"
+                    "1 %d 4 1 0 0 1 0 0 0 0 1 0 1 0 1 0 0 0 2 0 2 0 0 -1 600 0 11 0 2 0 0 -1 "
+                    "%.0f %g %g %g\n" % (tie_m, PULSE, hz, rest, pulses * period))
+        cmds.append("RUNT\n%g %g %g %g\n" % (pulses * period, 0.01, pulses * period,
+                                               pulses * period))
     if rigid:
         # Walls 0.1 m thick from the base to 0.15 m above the highest generation point.
         h = top + 0.15 - FLOOR
@@ -478,20 +534,31 @@ def settle_deck(curve, lib, size, rigid=False):
     # The IZBOXES: the domain up to the highest generation point and 0.15 m more.
     iz = math.ceil((top + 0.15) / 0.1)
     cmds[0] = cmds[0].replace("8 8 0 0.1", "8 8 %d 0.1" % iz)
-    name = "halftrack-%s%s%s-%s" % ("quick-" if size == "quick" else "", "rigid-" if rigid else "",
-                                    lib, curve)
+    name = "halftrack-%s%s%s%s-%s%s" % ("quick-" if size == "quick" else "", "rigid-" if rigid else "",
+                                        "track-" if track else "", lib, curve,
+                                        "" if track or hz == SETTLE_HZ else "-%ghz" % hz)
+    load = ("{pulses}\n// half-sine pulses of {pulse:.0f} N at {hz:g} Hz with {rest:g} s rest (120 kN over the "
+            "whole tie).".format(pulses=pulses, pulse=PULSE, hz=hz, rest=rest))
+    read = "the last half of the rest after the last"
+    if track:
+        load = ("{pulses} cycles\n// of the dynamic track model's tie load (Fig. 4.4: one TTCI car at 64 km/h, "
+                "{peak:.0f} N at its peak,\n// `bloks3d track` defaults; decks/{csv}) times "
+                "{share:.4f}, the slice's share of the half tie:\n// {cyc:.4f} s a cycle, "
+                "{speak:.0f} N at the peak.".format(pulses=pulses, peak=track_peak, csv=TRACK_CSV,
+                                                    share=TRACK_SHARE, cyc=cycle_s,
+                                                    speak=TRACK_SHARE * track_peak))
+        read = "%g s before the end of the last cycle" % TRACK_READ
     head = """// {name}: ballast settlement under repeated tie loads (thesis 5.5, 6.2), bloks3d deck.
 // One tie spacing (0.508 m, {closure}) of ballast 0.207 m across under a
 // 0.203 x 0.203 m slice of a tie at its rail seat, on a rough rigid base. Library {lib}, the
 // characteristic gradation curve {curve} ({dmin_mm:.0f}-76 mm, decks/gen-airvoids.py's count curve); Kn
 // {kn:.0e} N/m, Ks {ks:.0e} N/m, tan 31 deg. {nstones} stones dropped at -{g:g} m/s2 in batches
 // ({size} size: {depth_cm:.0f} cm of ballast aimed at), rest at -9.81, a plate over the slice
-// pressed down to {comp:.0f} kPa and lifted, the tie placed and pressed by 600 N, then {pulses}
-// half-sine pulses of {pulse:.0f} N at 5 Hz with {rest:g} s rest (120 kN over the whole tie).
+// pressed down to {comp:.0f} kPa and lifted, the tie placed and pressed by 600 N, then {load}
 // Written by decks/gen-halftrack.py; docs/experiments.md.
 // masters.csv: master {tie_m} is the tie, and the pulses start at t = {t0:.4f} s. Its settlement
-// over them, from {lead:g} s before the first to the last half of the rest after the last:
-//   settlement(master={tie_m}, from_time={tref:.4f}, loads={nread:g}, hz=5){force}
+// over them, from {lead:g} s before the first to {read}:
+//   settlement(master={tie_m}, from_time={tref:.4f}, loads={nread:.9g}, hz={hz:.9g}){force}
 // The air voids of the bed's inside (0.08 m from the ends of the tie spacing, below its top; the
 // thesis's samples had 38%, 6.2), from the VTK series (a run without --no-vtk):
 //   air_voids(x0={ax0:.3f}, y0={y0}, z0={floor}, x1={ax1:.3f}, y1={y1}, z1={az1:.2f})
@@ -502,8 +569,9 @@ def settle_deck(curve, lib, size, rigid=False):
                   if rigid else "\n// The residual horizontal force: periodic.csv force_x."),
            name=name, lib=lib, curve=curve, dmin_mm=1000 * dmin, kn=kn, ks=ks, nstones=nstones,
            g=SETTLE_G, size=size, depth_cm=100 * depth, comp=COMPACTION / 1000, pulses=pulses,
-           pulse=PULSE, rest=SETTLE_REST, t0=t_pulses, lead=REF_LEAD,
-           tref=t_pulses - REF_LEAD, nread=reading(pulses), ax0=L0 + 0.08, ax1=L1 - 0.08,
+           load=load, read=read, hz=hz, t0=t_pulses, lead=REF_LEAD,
+           tref=t_pulses - REF_LEAD,
+           nread=reading(pulses, hz, TRACK_READ if track else None), ax0=L0 + 0.08, ax1=L1 - 0.08,
            y0=Y0, y1=Y1, floor=FLOOR, az1=FLOOR + 0.6 * depth,
            libpath="../libraries/%s.lib" % lib)
     return name, head + "%d\n" % len(cmds) + "".join(cmds), t_pulses
@@ -512,10 +580,12 @@ def settle_deck(curve, lib, size, rigid=False):
 REF_LEAD = 0.02
 
 
-def reading(n):
-    """The `loads` of the settlement response after pulse n: from REF_LEAD s before the
-    pulses to 0.05 s before the end of pulse n's rest, in load cycles of 0.2 s."""
-    return round(n - 0.25 + REF_LEAD * 5.0, 6)
+def reading(n, hz=SETTLE_HZ, before=None):
+    """The `loads` of the settlement response after cycle n: from REF_LEAD s before the
+    cycles to `before` s before the end of cycle n (default: the middle of pulse n's rest, a
+    quarter cycle before its end), in load cycles of 1/hz s."""
+    before = 0.25 / hz if before is None else before
+    return round(n + (REF_LEAD - before) * hz, 6)
 
 
 SHAPE_TOML = """# Ballast settlement of angular against rounded stones (thesis 6.2, Fig. 6.5): the settlement
@@ -561,6 +631,58 @@ def shape_example(folder):
                                   read1=reading(1), nread=reading(SETTLE["quick"][2])))
 
 
+FREQ_TOML = """# Ballast settlement at three load frequencies (thesis 6.2, Figs. 6.4-6.6): the full-size
+# settlement slice of decks/gen-halftrack.py (characteristic curve {curve}, Kn 20 MN/m) loaded by
+# {pulses} half-sine pulses of {pulse:.0f} N at {hz:g} Hz ({pulse_s:g} s of pulse and {rest:g} s of rest a
+# cycle, Fig. 6.3's definition), with the stones of library 1 (AI 670) and library 3 (AI 448),
+# {reps} replicates each (seeds {seed}-{last}: replicate r is the same bed at every frequency).
+#   bloks3d campaign examples/halftrack-frequency/settle-{hz:g}hz.toml --jobs 2
+# The pulses start at t = {t0:.4f} s; settlement_1, settlement_10 and settlement are read in the
+# rest after pulses 1, 10 and {pulses}.
+deck = "settle-{hz:g}hz.deck.in"
+out = "out-{hz:g}hz"
+replicates = {reps}
+seed = {seed}
+threads = 1
+
+[grid]
+lib = ["lib01", "lib03"]
+
+[responses]
+settlement_1 = "settlement(master=1, from_time={tref:.4f}, loads={read1:g}, hz={hz:g})"
+settlement_10 = "settlement(master=1, from_time={tref:.4f}, loads={read10:g}, hz={hz:g})"
+settlement = "settlement(master=1, from_time={tref:.4f}, loads={nread:g}, hz={hz:g})"
+
+[slurm]
+time = "01:00:00"
+mem = "1G"
+"""
+FREQ_CURVE, FREQ_PULSES, FREQ_HZ = "f", 100, (1.0, 5.0, 10.0)
+TRACK_CARS = 20  # cycles (cars) of the track-load deck
+
+
+def frequency_example(folder):
+    """examples/halftrack-frequency/: one settlement template (library `${lib}`) and campaign
+    per load frequency."""
+    import os
+    for hz in FREQ_HZ:
+        name, text, t0 = settle_deck(FREQ_CURVE, "${lib}", "full", hz=hz, pulses=FREQ_PULSES)
+        text = text.replace("../libraries/${lib}.lib", "../../libraries/${lib}.lib")
+        head = ("// examples/halftrack-frequency/settle-%ghz.deck.in: a campaign template (the "
+                "library is ${lib});\n// the full-size settlement slice of curve %s at %g Hz.\n"
+                % (hz, FREQ_CURVE, hz))
+        with open(os.path.join(folder, "settle-%ghz.deck.in" % hz), "w") as f:
+            f.write(head + text)
+        pulse_s, rest = pulse_times(hz)
+        with open(os.path.join(folder, "settle-%ghz.toml" % hz), "w") as f:
+            f.write(FREQ_TOML.format(curve=FREQ_CURVE, pulses=FREQ_PULSES, pulse=PULSE, hz=hz,
+                                     pulse_s=pulse_s, rest=rest, reps=SHAPE_REPS,
+                                     seed=SHAPE_SEED, last=SHAPE_SEED + SHAPE_REPS - 1, t0=t0,
+                                     tref=t0 - REF_LEAD, read1=reading(1, hz),
+                                     read10=reading(10, hz),
+                                     nread=reading(FREQ_PULSES, hz)))
+
+
 def main():
     import argparse
     import os
@@ -568,7 +690,11 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--seed", type=int, default=19)
     ap.add_argument("--out", default="decks")
+    ap.add_argument("--track-load", help="tie_load.csv of `bloks3d track` (defaults) to rewrite "
+                    "decks/" + TRACK_CSV + " from")
     a = ap.parse_args()
+    if a.track_load:
+        track_load(a.track_load)
     if a.out == "decks":
         for size in ("quick", "full"):
             for curve in "abcdef":
@@ -581,6 +707,12 @@ def main():
                 f.write(text)
         os.makedirs("examples/halftrack-shape", exist_ok=True)
         shape_example("examples/halftrack-shape")
+        # Section 4.3: curve d under the track model's load, one car a cycle.
+        name, text, _ = settle_deck("d", "lib02", "full", pulses=TRACK_CARS, track=True)
+        with open(os.path.join("decks", name + ".deck"), "w") as f:
+            f.write(text)
+        os.makedirs("examples/halftrack-frequency", exist_ok=True)
+        frequency_example("examples/halftrack-frequency")
     for kind in ("rigid", "periodic"):
         path = os.path.join(a.out, "halftrack-slice-%s.deck" % kind)
         text = deck(kind, a.seed)

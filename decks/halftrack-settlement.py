@@ -18,7 +18,6 @@ import csv
 import os
 import re
 
-PERIOD = 0.2  # s: a 5 Hz half-sine (0.1 s) and 0.1 s rest (Fig. 6.3)
 
 
 def main():
@@ -28,12 +27,18 @@ def main():
     ap.add_argument("--csv")
     a = ap.parse_args()
     head = open(a.deck).read()
-    m = re.search(r"settlement\(master=(\d+), from_time=([0-9.]+)", head)
+    m = re.search(r"settlement\(master=(\d+), from_time=([0-9.]+), loads=[0-9.]+, hz=([0-9.]+)",
+                  head)
     p = re.search(r"the pulses start at t = ([0-9.]+) s", head)
     if not (m and p):
         raise SystemExit("%s: the header names no `settlement(master=M, from_time=T)` or no "
                          "pulse start" % a.deck)
     master, tref, t0 = m.group(1), float(m.group(2)), float(p.group(1))
+    # One load cycle (s), and when in it the settlement is read: a quarter cycle before its end
+    # (the middle of a half-sine's rest), or as the header says (the track-load deck).
+    period = 1.0 / float(m.group(3))
+    r = re.search(r"([0-9.]+) s before the end of the last cycle", head)
+    before = float(r.group(1)) if r else 0.25 * period
     with open(os.path.join(a.run, "masters.csv")) as f:
         tie = [(float(r["time"]), float(r["z"])) for r in csv.DictReader(f) if r["master"] == master]
     if not tie:
@@ -45,8 +50,8 @@ def main():
     z0 = z_at(tref)
     out = []
     n = 1
-    while t0 + (n - 0.25) * PERIOD <= tie[-1][0]:
-        out.append((n, z0 - z_at(t0 + (n - 0.25) * PERIOD)))
+    while t0 + n * period - before <= tie[-1][0]:
+        out.append((n, z0 - z_at(t0 + n * period - before)))
         n += 1
     print("%s: settlement after pulses 1-%d (mm): %s" % (
         a.run, len(out), " ".join("%.1f" % (1000 * s) for _, s in out)))
@@ -65,7 +70,7 @@ def main():
             force = [(float(r["time"]), abs(float(r["fx_mean"]))) for r in csv.DictReader(f)
                      if r["master"] in ("0", "1")]
     before = mean_force(t0 - 0.05, t0)
-    after = [mean_force(t0 + (n - 0.5) * PERIOD, t0 + n * PERIOD) for n, _ in out]
+    after = [mean_force(t0 + n * period - 2 * before, t0 + n * period) for n, _ in out]
     print("%s: residual horizontal force before the pulses and after pulses 1-%d (N): %.0f | %s"
           % (a.run, len(out), before, " ".join("%.0f" % f for f in after)))
     if a.csv:

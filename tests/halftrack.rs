@@ -318,10 +318,13 @@ fn the_shape_campaign_carries_the_pulses_and_settles_cumulatively() {
     );
 }
 
-/// Every settlement deck (quick and full, curves a–f and the rigid-wall deck) and every member of the shape campaign is
-/// valid (`bloks3d check`), so the decks CI does not run still start.
+/// Every settlement deck (quick and full, curves a–f, the rigid-wall deck and the track-load
+/// deck) and every member
+/// of the shape campaign and of the three frequency campaigns (examples/halftrack-frequency:
+/// 1, 5 and 10 Hz, full size, not run in CI) is valid (`bloks3d check`), so the decks CI does
+/// not run still start.
 #[test]
-fn the_settlement_decks_and_the_shape_campaign_are_valid() {
+fn the_settlement_decks_and_the_shape_and_frequency_campaigns_are_valid() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     for size in ["quick-", ""] {
         // Curves a–f, and curve d closed by rigid transverse walls.
@@ -336,11 +339,27 @@ fn the_settlement_decks_and_the_shape_campaign_are_valid() {
             );
         }
     }
+    // Curve d under the dynamic track model's tie load (Fig. 4.4), one car per cycle.
+    check_valid(&root.join("decks/halftrack-track-lib02-d.deck"), &[]);
     let dir = tempfile::tempdir().unwrap();
     let members = common::planned_members("examples/halftrack-shape/settle.toml", dir.path());
     assert_eq!(members.len(), 6);
     for (member, lib) in members {
         check_valid(&member, &["--library", &lib]);
+    }
+    for hz in [1, 5, 10] {
+        let file = format!("examples/halftrack-frequency/settle-{hz}hz.toml");
+        let sub = dir.path().join(format!("{hz}hz"));
+        let members = common::planned_members(&file, &sub);
+        assert_eq!(members.len(), 6, "{file}");
+        for (member, lib) in members {
+            let text = std::fs::read_to_string(&member).unwrap();
+            // The pulse train at this frequency, with Fig. 6.3's rest of half a cycle.
+            let rest = 0.5 / hz as f64;
+            let bc = format!("9402 {hz} {rest} {}\n", 100.0 / hz as f64);
+            assert!(text.contains(&bc), "{}: no `{bc}`", member.display());
+            check_valid(&member, &["--library", &lib]);
+        }
     }
 }
 
@@ -359,4 +378,57 @@ fn check_valid(deck: &Path, args: &[&str]) {
         String::from_utf8_lossy(&o.stdout),
         String::from_utf8_lossy(&o.stderr)
     );
+}
+
+/// The track-load deck's table is the dynamic track model's tie load (thesis §4.2, Fig. 4.4):
+/// `bloks3d track` with its defaults (the TTCI car of Table 4.1 at 64 km/h) writes
+/// `tie_load.csv`, and `decks/halftrack-track-load.csv` is its rows over the window its header
+/// names, shifted to start at 0, each force to 10⁻⁶ N. The deck applies that table once per
+/// car, times the slice's share of the half tie (0.203 m of 2.591 / 2 m), with a RUNT of the
+/// table's length per car.
+#[test]
+fn the_track_load_deck_applies_the_track_models_tie_load_once_per_car() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let dir = tempfile::tempdir().unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_bloks3d"))
+        .args(["track", "--out"])
+        .arg(dir.path())
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let rows = |text: &str| -> Vec<(f64, f64)> {
+        text.lines()
+            .filter(|l| !l.starts_with('#') && !l.starts_with("time"))
+            .map(|l| {
+                let (t, f) = l.split_once(',').unwrap();
+                (t.parse().unwrap(), f.parse().unwrap())
+            })
+            .collect()
+    };
+    let model = rows(&std::fs::read_to_string(dir.path().join("tie_load.csv")).unwrap());
+    let table_text = std::fs::read_to_string(root.join("decks/halftrack-track-load.csv")).unwrap();
+    let table = rows(&table_text);
+    // "tie_load.csv from T0 to T1 s" in the header.
+    let from = table_text.split("tie_load.csv from ").nth(1).unwrap();
+    let t0: f64 = from.split_whitespace().next().unwrap().parse().unwrap();
+    let first = model.iter().position(|r| r.0 >= t0 - 1e-9).unwrap();
+    assert!(table.len() > 1000, "{} rows", table.len());
+    for (k, (t, f)) in table.iter().enumerate() {
+        let (mt, mf) = model[first + k];
+        assert!((t - (mt - model[first].0)).abs() < 1e-9, "row {k}: t {t} against {mt}");
+        assert!((f - mf).abs() <= 1e-6 * mf.abs().max(1.0), "row {k}: {f} N against {mf} N");
+    }
+    // The window holds the car's whole passage: both trucks' peaks (the largest force) and
+    // quiet ends.
+    let peak = model.iter().map(|r| r.1).fold(f64::MIN, f64::max);
+    assert_eq!(table.iter().map(|r| r.1).fold(f64::MIN, f64::max), peak);
+    assert!(table[0].1.abs() < 0.01 * peak && table[table.len() - 1].1.abs() < 0.01 * peak);
+
+    let deck = std::fs::read_to_string(root.join("decks/halftrack-track-lib02-d.deck")).unwrap();
+    let share = 0.203 / (2.591 / 2.0);
+    let bc = format!("12 0 2 0 0 -1 {share:.5} halftrack-track-load.csv\n");
+    assert_eq!(deck.matches(&bc).count(), 20, "20 cars of `{bc}`");
+    let span = table[table.len() - 1].0;
+    let runt = format!("RUNT\n{span} 0.01 {span} {span}\n");
+    assert_eq!(deck.matches(&runt).count(), 20, "20 cycles of `{runt}`");
 }
