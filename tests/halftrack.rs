@@ -415,8 +415,14 @@ fn the_track_load_deck_applies_the_track_models_tie_load_once_per_car() {
     assert!(table.len() > 1000, "{} rows", table.len());
     for (k, (t, f)) in table.iter().enumerate() {
         let (mt, mf) = model[first + k];
-        assert!((t - (mt - model[first].0)).abs() < 1e-9, "row {k}: t {t} against {mt}");
-        assert!((f - mf).abs() <= 1e-6 * mf.abs().max(1.0), "row {k}: {f} N against {mf} N");
+        assert!(
+            (t - (mt - model[first].0)).abs() < 1e-9,
+            "row {k}: t {t} against {mt}"
+        );
+        assert!(
+            (f - mf).abs() <= 1e-6 * mf.abs().max(1.0),
+            "row {k}: {f} N against {mf} N"
+        );
     }
     // The window holds the car's whole passage: both trucks' peaks (the largest force) and
     // quiet ends.
