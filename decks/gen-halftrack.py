@@ -363,17 +363,33 @@ def track_load(source=None):
     return rows[-1][0], max(f for _, f in rows)
 
 
-def settle_deck(curve, lib, size, rigid=False, hz=SETTLE_HZ, pulses=None, track=False):
+SETTLE_WIDE = 0.61  # m across the track: the thesis's ballast width for the half track (4.3,
+                    # Fig. 4.6: 0.61 m "instead of 0.3 m used in the ballast box test")
+
+
+def settle_deck(curve, lib, size, rigid=False, hz=SETTLE_HZ, pulses=None, track=False,
+                wide=False):
     """One settlement deck: stones of `lib` (a library file name without .lib, or a campaign
     placeholder such as ${lib}) graded by characteristic curve `curve` (a-f); closed along the
     track by a periodic boundary, or (`rigid`) by two locked frictionless transverse walls (the
     thesis's rigid transverse planes: masters 0 and 1, blocks 0 and 1, their x reactions in
     masters.csv). Load cycles at `hz` (`pulse_times`); `pulses` replaces the size's count.
     `track`: instead of the half-sines, `pulses` cycles of the track model's tie load (Fig. 4.4,
-    `track_load`) times TRACK_SHARE, one BC 12 table and one RUNT of its length per cycle."""
+    `track_load`) times TRACK_SHARE, one BC 12 table and one RUNT of its length per cycle.
+    `wide`: the bed SETTLE_WIDE across instead of 0.207 m (three stones across each layer), the
+    plate and the tie as wide (2 mm from each wall), and the loads (static, pulses, track)
+    scaled by the tie's length across against the slice's 0.203 m: the same bearing pressure."""
     av = _airvoids()
     dmin, D = av.CURVES[curve], av.D
     depth, kn, size_pulses, compact = SETTLE[size]
+    # Across the track (y): the side walls, the stones per layer, the tie's and the plate's
+    # length across, and the factor on the loads.
+    y0, y1 = (0.4 - 0.5 * SETTLE_WIDE, 0.4 + 0.5 * SETTLE_WIDE) if wide else (Y0, Y1)
+    across = 3 if wide else 1
+    tie_y = (y1 - y0) - 0.004 if wide else 0.203
+    load_k = tie_y / 0.203
+    static = 600.0 * load_k
+    pulse_n = PULSE * load_k
     pulses = size_pulses if pulses is None else pulses
     pulse_s, rest = pulse_times(hz)
     if track:
@@ -381,11 +397,11 @@ def settle_deck(curve, lib, size, rigid=False, hz=SETTLE_HZ, pulses=None, track=
         hz = 1.0 / cycle_s
     ks = 0.5 * kn
     vs = av.mean_stone_volume(dmin)
-    area = (L1 - L0) * (Y1 - Y0)
+    area = (L1 - L0) * (y1 - y0)
     # Stones for the bed at 40% air voids before compaction.
     nstones = math.ceil(area * depth * 0.60 / vs)
     assert 2 * SETTLE_FAR + 0.002 < min(SETTLE_PITCH, math.hypot(0.5 * SETTLE_PITCH, SETTLE_DZ))
-    assert 0.5 * (Y1 - Y0) > SETTLE_FAR
+    assert 0.5 * (y1 - y0) / across > SETTLE_FAR
     cmds = []
     cmds.append("""INIT
 4
@@ -421,7 +437,7 @@ def settle_deck(curve, lib, size, rigid=False, hz=SETTLE_HZ, pulses=None, track=
 3 0.4 0.4 0.1 0 0 1 0
 1 0.4 {y0} 0.4 0 1 0 0
 1 0.4 {y1} 0.4 0 -1 0 0
-""".format(y0=Y0, y1=Y1))
+""".format(y0=y0, y1=y1))
     first = 2 if rigid else 0   # the first stone's block number
     plate_m, tie_m = (2, 3) if rigid else (0, 1)
     if rigid:
@@ -443,19 +459,21 @@ def settle_deck(curve, lib, size, rigid=False, hz=SETTLE_HZ, pulses=None, track=
     left, made = nstones, 0
     top = FLOOR
     while left > 0:
-        n = min(left, 3 * SETTLE_LAYERS)
+        n = min(left, 3 * across * SETTLE_LAYERS)
         z0 = FLOOR + made * vs / (area * SETTLE_LOOSE) + D + 0.20
         pts = []
-        for k in range(math.ceil(n / 3)):
+        for k in range(math.ceil(n / (3 * across))):
             # Between rigid walls a shifted layer would put a stone on a wall: no shift, and the
             # layers 0.14 m apart instead.
             shift = 0.0 if rigid else 0.5 * SETTLE_PITCH * (k % 2)
-            for i in range(3):
-                if len(pts) < n:
-                    x = L0 + (i + 0.5) * SETTLE_PITCH + shift
-                    if x >= L1:
-                        x -= L1 - L0
-                    pts.append((x, 0.5 * (Y0 + Y1), z0 + (0.14 if rigid else SETTLE_DZ) * k))
+            for j in range(across):
+                for i in range(3):
+                    if len(pts) < n:
+                        x = L0 + (i + 0.5) * SETTLE_PITCH + shift
+                        if x >= L1:
+                            x -= L1 - L0
+                        y = y0 + (j + 0.5) * (y1 - y0) / across
+                        pts.append((x, y, z0 + (0.14 if rigid else SETTLE_DZ) * k))
         cmds.append(genb(pts))
         cmds.append("DTBK\n1 4\n")
         top = max(top, pts[-1][2])
@@ -472,12 +490,13 @@ def settle_deck(curve, lib, size, rigid=False, hz=SETTLE_HZ, pulses=None, track=
     # the target stress.
     travel = plate_z - (FLOOR + nstones * vs / (area * 0.60))
     n = 4
-    blocks = "".join(box_block((L0 + (k + 0.5) * PLATE_PIECE[0], 0.4, plate_z), PLATE_PIECE,
+    piece = (PLATE_PIECE[0], tie_y if wide else PLATE_PIECE[1], PLATE_PIECE[2])
+    blocks = "".join(box_block((L0 + (k + 0.5) * PLATE_PIECE[0], 0.4, plate_z), piece,
                                plate_m, 1, 0) for k in range(n))
     pb = first + nstones   # the plate's first block
     cmds.append("// compaction plate (master %d, blocks %d-%d): pieces along x, material 1\n"
                 "GENB\nFILE\n%d\n%s" % (plate_m, pb, pb + n - 1, n, blocks))
-    parea = (L1 - L0) * PLATE_PIECE[1]
+    parea = (L1 - L0) * piece[1]
     cmds.append("GENM\nFILE\n1\n%d %d 1 1\n" % (n, 8 * n)
                 + "".join("%d %s\n" % (pb + k, " ".join(str(8 * k + c) for c in range(8)))
                           for k in range(n))
@@ -492,15 +511,16 @@ def settle_deck(curve, lib, size, rigid=False, hz=SETTLE_HZ, pulses=None, track=
     # loose bed and so above the compacted one (the tie and the lifted plate do not touch:
     # SKCT); it falls onto the bed under its weight.
     tie_z = plate_z
-    tie_block = box_block((0.4, 0.4, tie_z), (0.203, 0.203, 0.05), tie_m, 2, 0)
+    tie_block = box_block((0.4, 0.4, tie_z), (0.203, tie_y, 0.05), tie_m, 2, 0)
     cmds.append("// the tie slice (master %d, block %d), material 2\nGENB\nFILE\n1\n%s"
                 % (tie_m, pb + n, tie_block))
     cmds.append("GENM\nFILE\n1\n1 8 1 2\n%d 0 1 2 3 4 5 6 7\n"
                 "// x, y locked, z free: it settles onto the bed\n"
                 "2 1 0 0 1 0 0 0 0 1 0 1 0 1 0 0 0\n" % (pb + n))
     cmds.append(run(0.4, 8))
-    cmds.append("MBLK\n1\n// tie: x, y locked; a constant 600 N down on z (its weight adds)\n"
-                "1 %d 3 1 0 0 1 0 0 0 0 1 0 1 0 1 0 0 0 2 0 2 0 0 -1 600 0\n" % tie_m)
+    cmds.append("MBLK\n1\n// tie: x, y locked; a constant %.0f N down on z (its weight adds)\n"
+                "1 %d 3 1 0 0 1 0 0 0 0 1 0 1 0 1 0 0 0 2 0 2 0 0 -1 %.0f 0\n"
+                % (static, tie_m, static))
     cmds.append(run(0.2, 20))
     # The simulated time when the pulses start: the sum of the RUNT spans before them. The
     # settlement is read from REF_LEAD s before it (a print of the 600 N stage, every 0.01 s,
@@ -511,50 +531,51 @@ def settle_deck(curve, lib, size, rigid=False, hz=SETTLE_HZ, pulses=None, track=
         # One car a cycle: the table restarts with each MBLK (its times count from the BC's
         # start), so every cycle is the same Fig. 4.4 history.
         for k in range(pulses):
-            cmds.append("MBLK\n1\n// car %d: tie x, y locked; 600 N down, plus the track model's tie "
+            cmds.append("MBLK\n1\n// car %d: tie x, y locked; %.0f N down, plus the track model's tie "
                         "load times %.5f\n// (12 0 2 0 0 -1 scale FILE)\n"
-                        "1 %d 4 1 0 0 1 0 0 0 0 1 0 1 0 1 0 0 0 2 0 2 0 0 -1 600 0 12 0 2 0 0 -1 "
-                        "%.5f %s\n" % (k + 1, TRACK_SHARE, tie_m, TRACK_SHARE, TRACK_CSV))
+                        "1 %d 4 1 0 0 1 0 0 0 0 1 0 1 0 1 0 0 0 2 0 2 0 0 -1 %.0f 0 12 0 2 0 0 -1 "
+                        "%.5f %s\n" % (k + 1, static, TRACK_SHARE * load_k, tie_m, static,
+                                       TRACK_SHARE * load_k, TRACK_CSV))
             cmds.append("RUNT\n%.10g 0.01 %.10g %.10g\n" % (cycle_s, cycle_s, cycle_s))
     else:
         period = pulse_s + rest
-        cmds.append("MBLK\n1\n// tie: x, y locked; 600 N down, plus the pulse train 11 0 2 0 0 -1 "
+        cmds.append("MBLK\n1\n// tie: x, y locked; %.0f N down, plus the pulse train 11 0 2 0 0 -1 "
                     "amplitude f rest duration\n"
-                    "1 %d 4 1 0 0 1 0 0 0 0 1 0 1 0 1 0 0 0 2 0 2 0 0 -1 600 0 11 0 2 0 0 -1 "
-                    "%.0f %g %g %g\n" % (tie_m, PULSE, hz, rest, pulses * period))
+                    "1 %d 4 1 0 0 1 0 0 0 0 1 0 1 0 1 0 0 0 2 0 2 0 0 -1 %.0f 0 11 0 2 0 0 -1 "
+                    "%.0f %g %g %g\n" % (static, tie_m, static, pulse_n, hz, rest, pulses * period))
         cmds.append("RUNT\n%g %g %g %g\n" % (pulses * period, 0.01, pulses * period,
                                                pulses * period))
     if rigid:
         # Walls 0.1 m thick from the base to 0.15 m above the highest generation point.
         h = top + 0.15 - FLOOR
-        walls = "".join(box_block((x, 0.5 * (Y0 + Y1), FLOOR + 0.5 * h), (0.1, Y1 - Y0, h), m, 1, 0)
+        walls = "".join(box_block((x, 0.5 * (y0 + y1), FLOOR + 0.5 * h), (0.1, y1 - y0, h), m, 1, 0)
                         for m, x in enumerate((L0 - 0.05, L1 + 0.05)))
         cmds[walls_at] = ("// the transverse walls (blocks 0, 1; masters 0, 1), inner faces at "
                           "x = %g and %g, material 1\nGENB\nFILE\n2\n%s" % (L0, L1, walls))
     # The IZBOXES: the domain up to the highest generation point and 0.15 m more.
     iz = math.ceil((top + 0.15) / 0.1)
     cmds[0] = cmds[0].replace("8 8 0 0.1", "8 8 %d 0.1" % iz)
-    name = "halftrack-%s%s%s%s-%s%s" % ("quick-" if size == "quick" else "", "rigid-" if rigid else "",
-                                        "track-" if track else "", lib, curve,
+    name = "halftrack-%s%s%s%s%s-%s%s" % ("quick-" if size == "quick" else "", "rigid-" if rigid else "",
+                                          "wide-" if wide else "", "track-" if track else "", lib, curve,
                                         "" if track or hz == SETTLE_HZ else "-%ghz" % hz)
     load = ("{pulses}\n// half-sine pulses of {pulse:.0f} N at {hz:g} Hz with {rest:g} s rest (120 kN over the "
-            "whole tie).".format(pulses=pulses, pulse=PULSE, hz=hz, rest=rest))
+            "whole tie).".format(pulses=pulses, pulse=pulse_n, hz=hz, rest=rest))
     read = "the last half of the rest after the last"
     if track:
         load = ("{pulses} cycles\n// of the dynamic track model's tie load (Fig. 4.4: one TTCI car at 64 km/h, "
                 "{peak:.0f} N at its peak,\n// `bloks3d track` defaults; decks/{csv}) times "
                 "{share:.4f}, the slice's share of the half tie:\n// {cyc:.4f} s a cycle, "
                 "{speak:.0f} N at the peak.".format(pulses=pulses, peak=track_peak, csv=TRACK_CSV,
-                                                    share=TRACK_SHARE, cyc=cycle_s,
-                                                    speak=TRACK_SHARE * track_peak))
+                                                    share=TRACK_SHARE * load_k, cyc=cycle_s,
+                                                    speak=TRACK_SHARE * load_k * track_peak))
         read = "%g s before the end of the last cycle" % TRACK_READ
     head = """// {name}: ballast settlement under repeated tie loads (thesis 5.5, 6.2), bloks3d deck.
-// One tie spacing (0.508 m, {closure}) of ballast 0.207 m across under a
-// 0.203 x 0.203 m slice of a tie at its rail seat, on a rough rigid base. Library {lib}, the
+// One tie spacing (0.508 m, {closure}) of ballast {width:g} m across under a
+// 0.203 x {tie_y:g} m slice of a tie at its rail seat, on a rough rigid base. Library {lib}, the
 // characteristic gradation curve {curve} ({dmin_mm:.0f}-76 mm, decks/gen-airvoids.py's count curve); Kn
 // {kn:.0e} N/m, Ks {ks:.0e} N/m, tan 31 deg. {nstones} stones dropped at -{g:g} m/s2 in batches
 // ({size} size: {depth_cm:.0f} cm of ballast aimed at), rest at -9.81, a plate over the slice
-// pressed down to {comp:.0f} kPa and lifted, the tie placed and pressed by 600 N, then {load}
+// pressed down to {comp:.0f} kPa and lifted, the tie placed and pressed by {static:.0f} N, then {load}
 // Written by decks/gen-halftrack.py; docs/experiments.md.
 // masters.csv: master {tie_m} is the tie, and the pulses start at t = {t0:.4f} s. Its settlement
 // over them, from {lead:g} s before the first to {read}:
@@ -572,7 +593,8 @@ def settle_deck(curve, lib, size, rigid=False, hz=SETTLE_HZ, pulses=None, track=
            load=load, read=read, hz=hz, t0=t_pulses, lead=REF_LEAD,
            tref=t_pulses - REF_LEAD,
            nread=reading(pulses, hz, TRACK_READ if track else None), ax0=L0 + 0.08, ax1=L1 - 0.08,
-           y0=Y0, y1=Y1, floor=FLOOR, az1=FLOOR + 0.6 * depth,
+           y0=round(y0, 4), y1=round(y1, 4), floor=FLOOR, az1=FLOOR + 0.6 * depth,
+           width=round(y1 - y0, 4), tie_y=round(tie_y, 4), static=static,
            libpath="../libraries/%s.lib" % lib)
     return name, head + "%d\n" % len(cmds) + "".join(cmds), t_pulses
 
@@ -711,6 +733,12 @@ def main():
         name, text, _ = settle_deck("d", "lib02", "full", pulses=TRACK_CARS, track=True)
         with open(os.path.join("decks", name + ".deck"), "w") as f:
             f.write(text)
+        # The thesis's ballast width (4.3, Fig. 4.6), curves d-f: three times the slice's
+        # stones under a tie three times as long across.
+        for curve in "def":
+            name, text, _ = settle_deck(curve, "lib02", "full", wide=True)
+            with open(os.path.join("decks", name + ".deck"), "w") as f:
+                f.write(text)
         os.makedirs("examples/halftrack-frequency", exist_ok=True)
         frequency_example("examples/halftrack-frequency")
     for kind in ("rigid", "periodic"):

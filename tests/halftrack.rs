@@ -318,8 +318,8 @@ fn the_shape_campaign_carries_the_pulses_and_settles_cumulatively() {
     );
 }
 
-/// Every settlement deck (quick and full, curves a–f, the rigid-wall deck and the track-load
-/// deck) and every member
+/// Every settlement deck (quick and full, curves a–f, the rigid-wall deck, the track-load
+/// deck and the wide decks) and every member
 /// of the shape campaign and of the three frequency campaigns (examples/halftrack-frequency:
 /// 1, 5 and 10 Hz, full size, not run in CI) is valid (`bloks3d check`), so the decks CI does
 /// not run still start.
@@ -339,8 +339,15 @@ fn the_settlement_decks_and_the_shape_and_frequency_campaigns_are_valid() {
             );
         }
     }
-    // Curve d under the dynamic track model's tie load (Fig. 4.4), one car per cycle.
+    // Curve d under the dynamic track model's tie load (Fig. 4.4), one car per cycle, and
+    // curves d-f over the thesis's ballast width of 0.61 m (Fig. 4.6).
     check_valid(&root.join("decks/halftrack-track-lib02-d.deck"), &[]);
+    for c in ['d', 'e', 'f'] {
+        check_valid(
+            &root.join(format!("decks/halftrack-wide-lib02-{c}.deck")),
+            &[],
+        );
+    }
     let dir = tempfile::tempdir().unwrap();
     let members = common::planned_members("examples/halftrack-shape/settle.toml", dir.path());
     assert_eq!(members.len(), 6);
