@@ -352,3 +352,49 @@ fn check_finds_a_missing_library_and_names_the_path() {
         "{err}"
     );
 }
+
+/// A history table (BC bctype 12 FILE) is read before the first cycle: `check` and `run`
+/// refuse a deck whose table cannot be read, naming where the deck names the file and the
+/// table's bad line, and the run creates nothing (docs/loading.md "bctype 12"). Before, the
+/// run stopped only at the command that applies the BC, after every stage before it.
+#[test]
+fn an_unreadable_history_table_is_refused_before_the_first_cycle() {
+    let t = tempfile::tempdir().unwrap();
+    let cube = common::cubes(0.05, &[(1.0, 1.0, 1.0)]).replacen(" -1 6 0", " 0 6 0", 1);
+    let head = format!(
+        "4\nINIT\n1\n9.79e7 0.25 26000\n2e7 1e7 0.6\n0 0 -9.81\n0.05 0.15 0.05 0.1\n2\n0.05 0\n0.15 1\n0.2 0 0.15 1\n10 10 10 0.2\n{cube}GENM\nFILE\n1\n1 8 1 0\n0 0 1 2 3 4 5 6 7\n1\n"
+    );
+    let line = head.lines().count() + 1;
+    let bc = "12 0 2 0 0 -1 1 h.csv\n";
+    let col = bc.find("h.csv").unwrap() + 1;
+    let deck = t.path().join("t.deck");
+    std::fs::write(&deck, format!("{head}{bc}RUNN\n100 100 100 100\n")).unwrap();
+    let out = t.path().join("out");
+    // Missing, then a second non-numeric row (line 3 of the table, after a comment).
+    for (table, what) in [
+        (None, "cannot read"),
+        (Some("# load\ntime,force\nt,f\n0,1\n"), "h.csv:3"),
+    ] {
+        if let Some(text) = table {
+            std::fs::write(t.path().join("h.csv"), text).unwrap();
+        }
+        let (code, _, err) = bloks3d(&["check", s(&deck)]);
+        assert_eq!(code, 1, "{err}");
+        let at = format!("t.deck:{line}:{col}");
+        assert!(
+            err.contains(&at) && err.contains("bctype 12 FILE 'h.csv'") && err.contains(what),
+            "{err}"
+        );
+        let (code, _, err) = bloks3d(&["run", s(&deck), "--out", s(&out), "--quiet"]);
+        assert_eq!(code, 1, "{err}");
+        assert!(
+            err.contains(what) && err.contains("nothing was run"),
+            "{err}"
+        );
+        assert!(!out.exists(), "the refused run created its folder");
+    }
+    // Comments before the header are skipped: the same table without the bad row is valid.
+    std::fs::write(t.path().join("h.csv"), "# load\ntime,force\n0,1\n1,1\n").unwrap();
+    let (code, _, err) = bloks3d(&["check", s(&deck)]);
+    assert_eq!(code, 0, "{err}");
+}

@@ -109,6 +109,10 @@ fn resources(path: &Path, src: &SourceFile, listing: &registry::Listing, args: &
         eprintln!("{}: error: {p}", src.name);
         errors += 1;
     }
+    if let Some(p) = super::preflight::tables_problem(listing, &crate::interp::deck_dir(path)) {
+        eprintln!("{}: error: {p}", src.name);
+        errors += 1;
+    }
     let b = crate::cli::preflight::estimate(listing, !args.no_vtk);
     println!(
         "{}: memory: about {} (largest stage)",

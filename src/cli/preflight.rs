@@ -46,6 +46,32 @@ pub fn library_problem(listing: &Listing, path: &Path) -> Option<String> {
     }
 }
 
+/// The first history table (BC 12 FILE, relative to the deck's folder `deck_dir`) that cannot be
+/// read, with where the deck names it; each file is read once. Read before the first cycle, so
+/// that a long run does not stop at the stage that applies the BC.
+pub fn tables_problem(listing: &Listing, deck_dir: &Path) -> Option<String> {
+    let mut seen = std::collections::HashSet::new();
+    for stage in &listing.stages {
+        for node in &stage.commands {
+            for file in node.cmd.tables_read() {
+                if !seen.insert(file.value.clone()) {
+                    continue;
+                }
+                if let Err(e) = crate::engine::bc::read_history_csv(&deck_dir.join(&file.value)) {
+                    return Some(format!(
+                        "{}: stage {}, {}: BC bctype 12 FILE '{}': {e}",
+                        listing.source.location(file.span.start),
+                        stage.number,
+                        node.keyword.value,
+                        file.value
+                    ));
+                }
+            }
+        }
+    }
+    None
+}
+
 /// The most block slots and masters the deck has at any point, where every stage's counts are
 /// known (a deck that starts from an outside restart has unknown counts: `None`).
 pub fn deck_extent(listing: &Listing) -> (Option<usize>, Option<usize>) {

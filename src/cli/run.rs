@@ -140,6 +140,7 @@ pub fn run(args: Args) -> anyhow::Result<i32> {
     };
     let track = settings.track.clone();
     let problem = preflight::library_problem(&listing, &settings.library)
+        .or_else(|| preflight::tables_problem(&listing, &crate::interp::deck_dir(&args.deck)))
         .or_else(|| preflight::targets_problem(&listing, shear.as_ref(), &track))
         .or_else(|| preflight::budget_problem(&listing, settings.vtk, args.allow_large_output));
     if let Some(p) = problem {

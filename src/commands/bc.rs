@@ -263,6 +263,14 @@ impl MasterBc {
         }
     }
 
+    /// The history file of a table BC (bctype 12), relative to the deck's folder.
+    pub fn table_file(&self) -> Option<&Spanned<String>> {
+        match &self.ext {
+            Some(ExtBc::Table { file }) => Some(file),
+            _ => None,
+        }
+    }
+
     /// Checks codes and directions. `rigid`: the master is rigid (node must be −1, 0, 1 or 2).
     pub fn validate(&self, cx: &mut Validate<'_>, rigid: Option<bool>) {
         if !(0..=2).contains(&self.bctype.value) && !(10..=14).contains(&self.bctype.value) {

@@ -41,6 +41,14 @@ fn parse(r: &mut Reader<'_>, _cx: &ParseCx<'_>) -> PResult<Box<dyn Command>> {
 }
 
 impl Command for Cmbc {
+    fn tables_read(&self) -> Vec<&Spanned<String>> {
+        self.entries
+            .iter()
+            .flat_map(|e| &e.bcs)
+            .filter_map(MasterBc::table_file)
+            .collect()
+    }
+
     /// Replaces the BCs of the listed masters (deck-format.md CMBC).
     fn apply(&self, s: &mut Session) -> Result<(), RunError> {
         let deck_dir = s.deck_dir.clone();

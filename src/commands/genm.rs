@@ -263,6 +263,16 @@ impl Genm {
 }
 
 impl Command for Genm {
+    /// The tables of a deferred GENM FILE body are read when it is (at apply).
+    fn tables_read(&self) -> Vec<&Spanned<String>> {
+        let bcs: Vec<&MasterBc> = match self {
+            Genm::File(FileBody::Read(m)) => m.iter().flat_map(|m| &m.bcs).collect(),
+            Genm::Library(m) => m.iter().flat_map(|m| &m.bcs).collect(),
+            Genm::File(FileBody::Deferred { .. }) | Genm::Other(_) => Vec::new(),
+        };
+        bcs.into_iter().filter_map(MasterBc::table_file).collect()
+    }
+
     /// Generates master blocks (deck-format.md GENM), then writes `<base>_0`. LIBRARY: each slave of
     /// the master prototype is scaled, turned by the rotation vector and placed about the given
     /// centroid, with the master's material. FILE: existing blocks (whose GENB `nind` names this

@@ -70,6 +70,17 @@ fn parse(r: &mut Reader<'_>, _cx: &ParseCx<'_>) -> PResult<Box<dyn Command>> {
 }
 
 impl Command for Mblk {
+    fn tables_read(&self) -> Vec<&Spanned<String>> {
+        self.entries
+            .iter()
+            .flat_map(|e| match e {
+                MblkEntry::Master { bcs, .. } => bcs.as_slice(),
+                MblkEntry::Delete { .. } => &[],
+            })
+            .filter_map(MasterBc::table_file)
+            .collect()
+    }
+
     /// Deletes individual blocks (flag 0, bctype −1) and replaces masters' BCs (flag ≠ 0; facts
     /// §2 MBLK).
     fn apply(&self, s: &mut Session) -> Result<(), RunError> {

@@ -122,6 +122,11 @@ pub trait Command: fmt::Debug + Send + Sync + DynCommand + 'static {
     fn restart_read(&self) -> Option<&Spanned<String>> {
         None
     }
+    /// The history tables its BC lists read (bctype 12 FILE, relative to the deck's folder),
+    /// so that `check` and `run` read them before the first cycle.
+    fn tables_read(&self) -> Vec<&Spanned<String>> {
+        Vec::new()
+    }
     /// The dialect the record's form is written in, where the two dialects read the command
     /// differently (EHBK with or without its direction line); `None` when they agree.
     fn form_dialect(&self) -> Option<Dialect> {

@@ -653,9 +653,9 @@ pub fn interpolate(points: &[(f64, f64)], t: f64) -> f64 {
     a.1 + (b.1 - a.1) * (t - a.0) / (b.0 - a.0)
 }
 
-/// Reads a (time, value) history from a CSV file: two numeric columns; a first row that is not
-/// numeric is taken as a header; blank lines and lines starting with `#` are skipped. Errors
-/// name the file, line and what was found.
+/// Reads a (time, value) history from a CSV file: two numeric columns; blank lines and lines
+/// starting with `#` are skipped, and a first row (after any such lines) that is not numeric
+/// is taken as a header. Errors name the file, line and what was found.
 pub fn read_history_csv(path: &std::path::Path) -> Result<Vec<(f64, f64)>, EngineError> {
     let name = path.display().to_string();
     let text = std::fs::read_to_string(path)
@@ -666,11 +666,13 @@ pub fn read_history_csv(path: &std::path::Path) -> Result<Vec<(f64, f64)>, Engin
 /// Parses history CSV text; `name` labels errors. See [`read_history_csv`].
 pub fn parse_history_csv(name: &str, text: &str) -> Result<Vec<(f64, f64)>, EngineError> {
     let mut out = Vec::new();
+    let mut first_row = true;
     for (i, line) in text.lines().enumerate() {
         let l = line.trim();
         if l.is_empty() || l.starts_with('#') {
             continue;
         }
+        let header_allowed = std::mem::replace(&mut first_row, false);
         let cols: Vec<&str> = l
             .split(|c: char| c == ',' || c == ';' || c.is_whitespace())
             .filter(|s| !s.is_empty())
@@ -685,7 +687,7 @@ pub fn parse_history_csv(name: &str, text: &str) -> Result<Vec<(f64, f64)>, Engi
         };
         match parsed {
             Some(p) => out.push(p),
-            None if out.is_empty() && i == 0 => {} // header row
+            None if header_allowed => {} // header row
             None => {
                 return Err(EngineError::Setup(format!(
                     "{name}:{}: expected two numbers `time,value`, found `{l}`",
@@ -856,6 +858,14 @@ mod tests {
     fn history_csv_header_comments_errors() {
         let p = parse_history_csv("h.csv", "time,force\n# c\n0,0\n0.5, 100\n\n1.0;50\n").unwrap();
         assert_eq!(p, vec![(0.0, 0.0), (0.5, 100.0), (1.0, 50.0)]);
+        // Comment lines before the header (decks/halftrack-track-load.csv says where it came
+        // from): the header is the first row that is not skipped.
+        let p =
+            parse_history_csv("h.csv", "# made by\n\n# ...\ntime_s,force_n\n0,1\n1,2\n").unwrap();
+        assert_eq!(p, vec![(0.0, 1.0), (1.0, 2.0)]);
+        // Only that one row: a second non-numeric row is an error at its line.
+        let e = parse_history_csv("h.csv", "# c\nt,v\nt,v\n0,0\n").unwrap_err();
+        assert!(e.to_string().contains("h.csv:3"), "{e}");
         let e = parse_history_csv("h.csv", "0,0\n0.5,x\n").unwrap_err();
         assert!(e.to_string().contains("h.csv:2"), "{e}");
         assert!(parse_history_csv("h.csv", "0,0\n0,1\n").is_err());

@@ -248,7 +248,8 @@ fn locate(
     Ok(())
 }
 
-fn deck_dir(p: &Path) -> PathBuf {
+/// The folder a deck's relative file names (RRST restarts, BC 12 tables) are read from.
+pub fn deck_dir(p: &Path) -> PathBuf {
     p.parent()
         .filter(|d| !d.as_os_str().is_empty())
         .map_or_else(|| PathBuf::from("."), Path::to_path_buf)
