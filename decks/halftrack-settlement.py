@@ -1,9 +1,12 @@
 #!/usr/bin/env python3
-"""The tie's settlement after each load pulse of a settlement run (decks/gen-halftrack.py:
-decks/halftrack-[quick-]lib02-<c>.deck, examples/halftrack-shape), read in the last half of
-the rest after each pulse, from the reference its header names (its
-`settlement(master=1, from_time=T, ...)` line, a print of the static load just before the
-pulses, which start where the header says, "the pulses start at t = T0 s").
+"""The tie's settlement after each load cycle of a settlement run (decks/gen-halftrack.py:
+decks/halftrack-[quick-|wide-|track-]lib02-<c>.deck, examples/halftrack-shape,
+examples/halftrack-frequency), read in the middle of the rest after each half-sine pulse (a
+quarter cycle before the cycle's end, at the header's `hz`), or as long before each cycle's
+end as the header says ("0.05 s before the end of the last cycle": the track-load deck), from
+the reference its header names (its `settlement(master=1, from_time=T, ...)` line, a print of
+the static load just before the cycles, which start where the header says, "the pulses start
+at t = T0 s").
 
     python3 decks/halftrack-settlement.py DECK RUN_FOLDER [--csv OUT.csv]
 
