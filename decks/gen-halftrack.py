@@ -618,8 +618,11 @@ SHAPE_TOML = """# Ballast settlement of angular against rounded stones (thesis 6
 #   bloks3d campaign examples/halftrack-shape/settle.toml --jobs 2
 # The pulses start at t = {t0:.4f} s; settlement_1 and settlement are read in the rest after
 # the first and the last pulse.
-deck = "settle.deck.in"
-out = "out-settle"
+"""
+# The body both campaign files share: the template, the replicates over libraries 1 and 3,
+# the settlement responses and the Slurm limits.
+CAMPAIGN_BODY = """deck = "{deck}"
+out = "{out}"
 replicates = {reps}
 seed = {seed}
 threads = 1
@@ -628,13 +631,17 @@ threads = 1
 lib = ["lib01", "lib03"]
 
 [responses]
-settlement_1 = "settlement(master=1, from_time={tref:.4f}, loads={read1:g}, hz=5)"
-settlement = "settlement(master=1, from_time={tref:.4f}, loads={nread:g}, hz=5)"
-
+{responses}
 [slurm]
-time = "00:10:00"
+time = "{time}"
 mem = "1G"
 """
+
+
+def settlement_responses(tref, hz, reads):
+    """The `[responses]` lines: `name = settlement(...)` read after each (name, loads)."""
+    return "".join('%s = "settlement(master=1, from_time=%.4f, loads=%g, hz=%g)"\n'
+                   % (name, tref, loads, hz) for name, loads in reads)
 SHAPE_CURVE, SHAPE_SEED, SHAPE_REPS = "f", 19, 3
 
 
@@ -649,8 +656,13 @@ def shape_example(folder):
         f.write(head + text)
     with open(os.path.join(folder, "settle.toml"), "w") as f:
         f.write(SHAPE_TOML.format(curve=SHAPE_CURVE, reps=SHAPE_REPS, seed=SHAPE_SEED,
-                                  last=SHAPE_SEED + SHAPE_REPS - 1, t0=t0, tref=t0 - REF_LEAD,
-                                  read1=reading(1), nread=reading(SETTLE["quick"][2])))
+                                  last=SHAPE_SEED + SHAPE_REPS - 1, t0=t0)
+                + CAMPAIGN_BODY.format(
+                    deck="settle.deck.in", out="out-settle", reps=SHAPE_REPS, seed=SHAPE_SEED,
+                    time="00:10:00",
+                    responses=settlement_responses(t0 - REF_LEAD, 5, [
+                        ("settlement_1", reading(1)),
+                        ("settlement", reading(SETTLE["quick"][2]))])))
 
 
 FREQ_TOML = """# Ballast settlement at three load frequencies (thesis 6.2, Figs. 6.4-6.6): the full-size
@@ -661,23 +673,6 @@ FREQ_TOML = """# Ballast settlement at three load frequencies (thesis 6.2, Figs.
 #   bloks3d campaign examples/halftrack-frequency/settle-{hz:g}hz.toml --jobs 2
 # The pulses start at t = {t0:.4f} s; settlement_1, settlement_10 and settlement are read in the
 # rest after pulses 1, 10 and {pulses}.
-deck = "settle-{hz:g}hz.deck.in"
-out = "out-{hz:g}hz"
-replicates = {reps}
-seed = {seed}
-threads = 1
-
-[grid]
-lib = ["lib01", "lib03"]
-
-[responses]
-settlement_1 = "settlement(master=1, from_time={tref:.4f}, loads={read1:g}, hz={hz:g})"
-settlement_10 = "settlement(master=1, from_time={tref:.4f}, loads={read10:g}, hz={hz:g})"
-settlement = "settlement(master=1, from_time={tref:.4f}, loads={nread:g}, hz={hz:g})"
-
-[slurm]
-time = "01:00:00"
-mem = "1G"
 """
 FREQ_CURVE, FREQ_PULSES, FREQ_HZ = "f", 100, (1.0, 5.0, 10.0)
 TRACK_CARS = 20  # cycles (cars) of the track-load deck
@@ -699,10 +694,14 @@ def frequency_example(folder):
         with open(os.path.join(folder, "settle-%ghz.toml" % hz), "w") as f:
             f.write(FREQ_TOML.format(curve=FREQ_CURVE, pulses=FREQ_PULSES, pulse=PULSE, hz=hz,
                                      pulse_s=pulse_s, rest=rest, reps=SHAPE_REPS,
-                                     seed=SHAPE_SEED, last=SHAPE_SEED + SHAPE_REPS - 1, t0=t0,
-                                     tref=t0 - REF_LEAD, read1=reading(1, hz),
-                                     read10=reading(10, hz),
-                                     nread=reading(FREQ_PULSES, hz)))
+                                     seed=SHAPE_SEED, last=SHAPE_SEED + SHAPE_REPS - 1, t0=t0)
+                    + CAMPAIGN_BODY.format(
+                        deck="settle-%ghz.deck.in" % hz, out="out-%ghz" % hz, reps=SHAPE_REPS,
+                        seed=SHAPE_SEED, time="01:00:00",
+                        responses=settlement_responses(t0 - REF_LEAD, hz, [
+                            ("settlement_1", reading(1, hz)),
+                            ("settlement_10", reading(10, hz)),
+                            ("settlement", reading(FREQ_PULSES, hz))])))
 
 
 def main():
