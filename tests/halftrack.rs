@@ -319,10 +319,9 @@ fn the_shape_campaign_carries_the_pulses_and_settles_cumulatively() {
 }
 
 /// Every settlement deck (quick and full, curves a–f, the rigid-wall deck, the track-load
-/// deck and the wide decks) and every member
-/// of the shape campaign and of the three frequency campaigns (examples/halftrack-frequency:
-/// 1, 5 and 10 Hz, full size, not run in CI) is valid (`bloks3d check`), so the decks CI does
-/// not run still start.
+/// deck and the wide decks) and every member of the shape campaign and of the three frequency
+/// campaigns (examples/halftrack-frequency: 1, 5 and 10 Hz, full size, not run in CI) is valid
+/// (`bloks3d check`), so the decks CI does not run still start.
 #[test]
 fn the_settlement_decks_and_the_shape_and_frequency_campaigns_are_valid() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
