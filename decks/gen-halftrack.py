@@ -4,8 +4,12 @@
 Settlement of gradations and shapes (5.5, 6.2): decks/halftrack-lib02-<c>.deck (full: 32 cm of
 ballast, Kn 20 MN/m, 20 pulses) and decks/halftrack-quick-lib02-<c>.deck (CI: the same depth,
 Kn 2 MN/m, 6 pulses) for the characteristic curves a-f with library 2, and the shape campaign
-examples/halftrack-shape/ (libraries 1 and 3, curve f, quick size); `settle_deck` below says
-what each value is and why. `python3 decks/halftrack-settlement.py DECK RUN` prints a run's
+examples/halftrack-shape/ (libraries 1 and 3, curve f, quick size); the frequency campaigns
+examples/halftrack-frequency/ (1, 5 and 10 Hz, libraries 1 and 3, curve f, full size, 100
+cycles); decks/halftrack-track-lib02-d.deck (the dynamic track model's tie load, Fig. 4.4, one
+car a cycle, from decks/halftrack-track-load.csv; `--track-load tie_load.csv` rewrites that
+table from a `bloks3d track` output); and decks/halftrack-wide-lib02-<c>.deck (curves d-f over
+the thesis's 0.61 m ballast width). `settle_deck` below says what each value is and why. `python3 decks/halftrack-settlement.py DECK RUN` prints a run's
 settlement per pulse.
 
 Rigid transverse planes against a periodic boundary (6.2, Fig. 6.9):
