@@ -371,19 +371,9 @@ fn the_settlement_decks_and_the_shape_and_frequency_campaigns_are_valid() {
 
 /// `bloks3d check DECK ARGS…` succeeds, or the test fails with its output.
 fn check_valid(deck: &Path, args: &[&str]) {
-    let o = Command::new(env!("CARGO_BIN_EXE_bloks3d"))
-        .arg("check")
-        .arg(deck)
-        .args(args)
-        .output()
-        .unwrap();
-    assert!(
-        o.status.success(),
-        "{}: {}{}",
-        deck.display(),
-        String::from_utf8_lossy(&o.stdout),
-        String::from_utf8_lossy(&o.stderr)
-    );
+    let deck_s = deck.to_string_lossy();
+    let (code, out, err) = common::run_cmd(&[&["check", deck_s.as_ref()], args].concat());
+    assert_eq!(code, 0, "{}: {out}{err}", deck.display());
 }
 
 /// The track-load deck's table is the dynamic track model's tie load (thesis §4.2, Fig. 4.4):
@@ -396,12 +386,8 @@ fn check_valid(deck: &Path, args: &[&str]) {
 fn the_track_load_deck_applies_the_track_models_tie_load_once_per_car() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let dir = tempfile::tempdir().unwrap();
-    let o = Command::new(env!("CARGO_BIN_EXE_bloks3d"))
-        .args(["track", "--out"])
-        .arg(dir.path())
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let (code, _, err) = common::run_cmd(&["track", "--out", &dir.path().to_string_lossy()]);
+    assert_eq!(code, 0, "{err}");
     let rows = |text: &str| -> Vec<(f64, f64)> {
         text.lines()
             .filter(|l| !l.starts_with('#') && !l.starts_with("time"))
